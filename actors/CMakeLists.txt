@@ -1,0 +1,1 @@
+# actors: filled in by its issue.

@@ -1,0 +1,1 @@
+# common/nn: its static library surveyor_nn is defined here once the folder has sources.

@@ -1,0 +1,1 @@
+# common/planning: its static library surveyor_planning is defined here once the folder has sources.

@@ -1,0 +1,1 @@
+# common/sim: its static library surveyor_sim is defined here once the folder has sources.

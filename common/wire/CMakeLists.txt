@@ -1,0 +1,1 @@
+# common/wire: its static library surveyor_wire is defined here once the folder has sources.

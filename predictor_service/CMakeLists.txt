@@ -1,0 +1,1 @@
+# predictor_service: filled in by its issue.

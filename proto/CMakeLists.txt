@@ -1,0 +1,1 @@
+# IDL topics: filled in by the distributed-runtime issue.

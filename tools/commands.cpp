@@ -1,0 +1,19 @@
+#include "tools/commands.hpp"
+
+#include <stdexcept>
+
+namespace surveyor::tools {
+
+int CommandTable::run_selected() const {
+  for (const auto& [sub, run] : entries_) {
+    if (sub->parsed()) return run();
+  }
+  throw std::logic_error("no subcommand selected");
+}
+
+void register_commands(CLI::App& app, CommandTable& table) {
+  add_maps_command(app, table);
+  add_eval_command(app, table);
+}
+
+}  // namespace surveyor::tools

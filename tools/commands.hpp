@@ -1,0 +1,30 @@
+#pragma once
+// Subcommand registry of the surveyor CLI. A subcommand file defines one `add_<name>_command` that
+// declares its options on `app` and returns the function to run once parsing succeeded.
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace surveyor::tools {
+
+using CommandRunner = std::function<int()>;
+
+class CommandTable {
+ public:
+  void add(CLI::App* sub, CommandRunner run) { entries_.emplace_back(sub, std::move(run)); }
+  // Runs the subcommand the user chose (CLI11 guarantees exactly one with require_subcommand(1)).
+  int run_selected() const;
+
+ private:
+  std::vector<std::pair<CLI::App*, CommandRunner>> entries_;
+};
+
+void register_commands(CLI::App& app, CommandTable& table);
+
+// One per subcommand file.
+void add_maps_command(CLI::App& app, CommandTable& table);  // tools/cmd_maps.cpp
+void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cpp
+
+}  // namespace surveyor::tools
