@@ -1,1 +1,4 @@
-# common/planning: its static library surveyor_planning is defined here once the folder has sources.
+add_library(surveyor_planning STATIC grid_search.cpp frontier_planner.cpp)
+surveyor_target_defaults(surveyor_planning)
+target_link_libraries(surveyor_planning PUBLIC surveyor_sim)
+target_link_libraries(surveyor_common INTERFACE surveyor_planning)

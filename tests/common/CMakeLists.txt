@@ -1,1 +1,3 @@
 add_subdirectory(grid)
+add_subdirectory(sim)
+add_subdirectory(planning)

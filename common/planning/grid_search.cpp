@@ -1,0 +1,76 @@
+#include "common/planning/grid_search.hpp"
+
+#include <stdexcept>
+
+#include "common/grid/moves.hpp"
+
+namespace surveyor::planning {
+namespace {
+
+// Move rule on the knowledge map: the target and, for diagonals, both orthogonal cells must be known free.
+bool known_move_allowed(const sim::KnowledgeMap& k, Cell from, int action) {
+  const int dx = kMoveDx[static_cast<std::size_t>(action)];
+  const int dy = kMoveDy[static_cast<std::size_t>(action)];
+  const int tx = from.x + dx;
+  const int ty = from.y + dy;
+  if (tx < 0 || ty < 0 || tx >= k.width() || ty >= k.height()) return false;
+  if (k.at(tx, ty) != sim::kFreeValue) return false;
+  if (dx != 0 && dy != 0) return k.at(tx, from.y) == sim::kFreeValue && k.at(from.x, ty) == sim::kFreeValue;
+  return true;
+}
+
+}  // namespace
+
+void DistanceField::compute(const sim::KnowledgeMap& knowledge, Cell from) {
+  from_ = from;
+  const int w = knowledge.width();
+  dist_.assign(static_cast<std::size_t>(w * knowledge.height()), kUnreachable);
+  order_.clear();
+  const int start = from.y * w + from.x;
+  dist_[static_cast<std::size_t>(start)] = 0;
+  order_.push_back(start);
+  for (std::size_t head = 0; head < order_.size(); ++head) {
+    const int i = order_[head];
+    const Cell c{i % w, i / w};
+    const std::int32_t d = dist_[static_cast<std::size_t>(i)] + 1;
+    for (int a = 0; a < kNumMoves; ++a) {
+      if (!known_move_allowed(knowledge, c, a)) continue;
+      const Cell n = move_target(c, a);
+      const int ni = n.y * w + n.x;
+      if (dist_[static_cast<std::size_t>(ni)] != kUnreachable) continue;
+      dist_[static_cast<std::size_t>(ni)] = d;
+      order_.push_back(ni);
+    }
+  }
+}
+
+int DistanceField::first_action_towards(const sim::KnowledgeMap& knowledge, Cell goal) const {
+  const int w = knowledge.width();
+  if (goal == from_ || distance(goal.y * w + goal.x) == kUnreachable) {
+    throw std::logic_error("DistanceField::first_action_towards: goal is the start or unreachable");
+  }
+  // Walk back from the goal along strictly decreasing distances; moves are reversible, so the reverse
+  // of an allowed move is allowed too. The fixed action order makes the path deterministic.
+  Cell c = goal;
+  while (true) {
+    const std::int32_t d = distance(c.y * w + c.x);
+    bool stepped = false;
+    for (int a = 0; a < kNumMoves && !stepped; ++a) {
+      const Cell p = move_target(c, a);
+      if (p.x < 0 || p.y < 0 || p.x >= w || p.y >= knowledge.height()) continue;
+      if (distance(p.y * w + p.x) != d - 1 || !known_move_allowed(knowledge, c, a)) continue;
+      if (d == 1) return (a + 4) % kNumMoves;  // reverse of the step p -> c
+      c = p;
+      stepped = true;
+    }
+    if (!stepped) throw std::logic_error("DistanceField::first_action_towards: distance field is stale");
+  }
+}
+
+bool is_frontier(const sim::KnowledgeMap& k, int x, int y) {
+  if (k.at(x, y) != sim::kFreeValue) return false;
+  return (x > 0 && k.at(x - 1, y) == sim::kUnknownValue) || (x + 1 < k.width() && k.at(x + 1, y) == sim::kUnknownValue) ||
+         (y > 0 && k.at(x, y - 1) == sim::kUnknownValue) || (y + 1 < k.height() && k.at(x, y + 1) == sim::kUnknownValue);
+}
+
+}  // namespace surveyor::planning

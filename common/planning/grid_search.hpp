@@ -1,0 +1,37 @@
+#pragma once
+// Shortest paths on the known map: breadth-first search from the agent over known free cells with the
+// simulator's move rule (8 neighbours, no corner cutting, unknown cells treated as blocked). Every move
+// costs one step, diagonal or not, which is exactly the quantity the paper measures.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/grid/map.hpp"
+#include "common/sim/knowledge.hpp"
+
+namespace surveyor::planning {
+
+class DistanceField {
+ public:
+  static constexpr std::int32_t kUnreachable = -1;
+
+  // Recomputes distances from `from`; buffers are reused between calls.
+  void compute(const sim::KnowledgeMap& knowledge, Cell from);
+
+  [[nodiscard]] std::int32_t distance(int i) const { return dist_[static_cast<std::size_t>(i)]; }
+  // Cells in order of increasing distance (BFS order), `from` first.
+  [[nodiscard]] const std::vector<int>& order() const { return order_; }
+  // The first action of a shortest path from `from` to `goal` (reachable, != from).
+  [[nodiscard]] int first_action_towards(const sim::KnowledgeMap& knowledge, Cell goal) const;
+
+ private:
+  Cell from_;
+  std::vector<std::int32_t> dist_;
+  std::vector<int> order_;
+};
+
+// True for a known free cell with an unknown 4-neighbour. (4-neighbours, not 8: the axis ray always
+// exposes them, so standing on a frontier cell is guaranteed to expose something.)
+[[nodiscard]] bool is_frontier(const sim::KnowledgeMap& knowledge, int x, int y);
+
+}  // namespace surveyor::planning

@@ -1,0 +1,35 @@
+#pragma once
+// A motion planner chooses the agent's next move from what the agent knows: the knowledge map (observed
+// cells, or observed + predicted cells for the "+pred" planners), its cell, and its sensor. It never sees
+// the true map.
+#include <optional>
+#include <string>
+
+#include "common/grid/map.hpp"
+#include "common/sim/knowledge.hpp"
+#include "common/sim/sensor.hpp"
+
+namespace surveyor::planning {
+
+struct PlannerInput {
+  const sim::KnowledgeMap& knowledge;
+  Cell agent;
+  const sim::RayTable& rays;
+};
+
+class Planner {
+ public:
+  Planner() = default;
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+  virtual ~Planner() = default;
+
+  [[nodiscard]] virtual std::string name() const = 0;
+  // Called at the start of every episode.
+  virtual void reset() {}
+  // The next action (0..7), or nullopt when the planner has nothing left to explore (no reachable
+  // frontier): the episode cannot make progress and the caller should end it.
+  virtual std::optional<int> act(const PlannerInput& input) = 0;
+};
+
+}  // namespace surveyor::planning

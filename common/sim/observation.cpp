@@ -1,0 +1,92 @@
+#include "common/sim/observation.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace surveyor::sim {
+namespace {
+
+// Copies the window x window crop with top-left grid cell (x0, y0) into `dst` (row stride = window).
+void crop(const KnowledgeMap& k, int x0, int y0, int window, std::uint8_t* dst) {
+  const int w = k.width();
+  const int h = k.height();
+  // Columns of the crop that lie on the grid: [lo, hi).
+  const int lo = std::clamp(-x0, 0, window);
+  const int hi = std::clamp(w - x0, 0, window);
+  for (int r = 0; r < window; ++r) {
+    std::uint8_t* row = dst + static_cast<std::ptrdiff_t>(r) * window;
+    const int y = y0 + r;
+    if (y < 0 || y >= h || lo >= hi) {
+      std::memset(row, kObstacleValue, static_cast<std::size_t>(window));
+      continue;
+    }
+    std::memset(row, kObstacleValue, static_cast<std::size_t>(lo));
+    std::memcpy(row + lo, k.values() + static_cast<std::ptrdiff_t>(y) * w + x0 + lo, static_cast<std::size_t>(hi - lo));
+    std::memset(row + hi, kObstacleValue, static_cast<std::size_t>(window - hi));
+  }
+}
+
+void pool(const std::uint8_t* src, int window, int factor, Pooling pooling, std::uint8_t* dst) {
+  const int out = window / factor;
+  for (int oy = 0; oy < out; ++oy) {
+    for (int ox = 0; ox < out; ++ox) {
+      const std::uint8_t* block = src + static_cast<std::ptrdiff_t>(oy) * factor * window + ox * factor;
+      unsigned acc = 0;
+      for (int dy = 0; dy < factor; ++dy) {
+        for (int dx = 0; dx < factor; ++dx) {
+          const unsigned v = block[dy * window + dx];
+          acc = pooling == Pooling::kMax ? std::max(acc, v) : acc + v;
+        }
+      }
+      if (pooling == Pooling::kMean) acc = (acc + static_cast<unsigned>(factor * factor) / 2) / static_cast<unsigned>(factor * factor);
+      dst[oy * out + ox] = static_cast<std::uint8_t>(acc);
+    }
+  }
+}
+
+}  // namespace
+
+void validate_observation_config(const ObservationConfig& config) {
+  if (config.window < 2 || config.window > 1024 || config.window % 2 != 0) {
+    throw std::invalid_argument(fmt::format("observation config: window = {} must be even and in 2..1024", config.window));
+  }
+  if (config.output < 1 || config.output > config.window || config.window % config.output != 0) {
+    throw std::invalid_argument(
+        fmt::format("observation config: output = {} must divide window = {}", config.output, config.window));
+  }
+}
+
+Pooling parse_pooling(std::string_view name) {
+  if (name == "max") return Pooling::kMax;
+  if (name == "mean") return Pooling::kMean;
+  throw std::invalid_argument(fmt::format("unknown pooling '{}' (expected max or mean)", name));
+}
+
+std::string_view pooling_name(Pooling pooling) { return pooling == Pooling::kMax ? "max" : "mean"; }
+
+void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
+                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch) {
+  const int window = config.window;
+  const int factor = config.factor();
+  if (out.size() != static_cast<std::size_t>(config.pixels())) {
+    throw std::invalid_argument(fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.pixels()));
+  }
+  const int x0 = agent.x - window / 2;
+  const int y0 = agent.y - window / 2;
+  if (factor == 1) {
+    crop(knowledge, x0, y0, window, out.data());
+  } else {
+    if (scratch.size() < static_cast<std::size_t>(window) * static_cast<std::size_t>(window)) {
+      throw std::invalid_argument("encode_observation: scratch smaller than window * window");
+    }
+    crop(knowledge, x0, y0, window, scratch.data());
+    pool(scratch.data(), window, factor, config.pooling, out.data());
+  }
+  const int c = (window / 2) / factor;
+  out[static_cast<std::size_t>(c * config.output + c)] = kAgentValue;
+}
+
+}  // namespace surveyor::sim
