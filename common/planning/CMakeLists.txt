@@ -1,4 +1,4 @@
-add_library(surveyor_planning STATIC grid_search.cpp frontier_planner.cpp)
+add_library(surveyor_planning STATIC grid_search.cpp frontier_planner.cpp episode.cpp)
 surveyor_target_defaults(surveyor_planning)
 target_link_libraries(surveyor_planning PUBLIC surveyor_sim)
 target_link_libraries(surveyor_common INTERFACE surveyor_planning)
