@@ -1,0 +1,133 @@
+#include "common/util/config_table.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace surveyor {
+namespace {
+
+template <typename T>
+T parse_number(std::string_view name, std::string_view text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || text.empty()) {
+    throw std::invalid_argument(fmt::format("config field '{}': '{}' is not a valid {}", name, text,
+                                            std::is_floating_point_v<T> ? "number" : "integer"));
+  }
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(value)) throw std::invalid_argument(fmt::format("config field '{}': '{}' is not finite", name, text));
+  }
+  return value;
+}
+
+bool parse_bool(std::string_view name, std::string_view text) {
+  if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
+  if (text == "false" || text == "0" || text == "no" || text == "off") return false;
+  throw std::invalid_argument(fmt::format("config field '{}': '{}' is not a boolean (true/false)", name, text));
+}
+
+std::string value_text(const ConfigTable::Target& target) {
+  return std::visit(
+      [](auto* p) -> std::string {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) return *p;
+        else return fmt::format("{}", *p);
+      },
+      target);
+}
+
+}  // namespace
+
+void ConfigTable::add(std::string name, Target target, std::string help) {
+  if (find(name) != nullptr) throw std::logic_error(fmt::format("ConfigTable: field '{}' added twice", name));
+  fields_.push_back(Field{std::move(name), target, std::move(help)});
+}
+
+const ConfigTable::Field* ConfigTable::find(std::string_view name) const {
+  for (const auto& f : fields_) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+void ConfigTable::set(std::string_view name, std::string_view value) {
+  const Field* f = find(name);
+  if (f == nullptr) throw std::invalid_argument(fmt::format("unknown config field '{}' (see --help-config)", name));
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, bool>) *p = parse_bool(name, value);
+        else if constexpr (std::is_same_v<T, std::string>) *p = std::string(value);
+        else *p = parse_number<T>(name, value);
+      },
+      f->target);
+}
+
+void ConfigTable::set_assignment(std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw std::invalid_argument(fmt::format("config override '{}' is not of the form key=value", assignment));
+  }
+  set(assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+void ConfigTable::load_file(const std::filesystem::path& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(fmt::format("{}: cannot open config file", path.string()));
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(fmt::format("{}: not valid YAML: {}", path.string(), e.what()));
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw std::runtime_error(fmt::format("{}: config must be a mapping of field: value", path.string()));
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    if (!kv.second.IsScalar()) throw std::runtime_error(fmt::format("{}: field '{}' must be a scalar", path.string(), key));
+    try {
+      set(key, kv.second.as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
+    }
+  }
+}
+
+void ConfigTable::load_json(const nlohmann::json& j, std::string_view source) {
+  if (!j.is_object()) throw std::runtime_error(fmt::format("{}: config must be a JSON object", source));
+  for (const auto& [key, value] : j.items()) {
+    try {
+      set(key, value.is_string() ? value.get<std::string>() : value.dump());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("{}: {}", source, e.what()));
+    }
+  }
+}
+
+nlohmann::json ConfigTable::to_json() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : fields_) {
+    std::visit([&](auto* p) { j[f.name] = *p; }, f.target);
+  }
+  return j;
+}
+
+std::string ConfigTable::help() const {
+  std::string out;
+  for (const auto& f : fields_) out += fmt::format("  {:<26} {:<12} {}\n", f.name, value_text(f.target), f.help);
+  return out;
+}
+
+std::string ConfigTable::describe() const {
+  std::string out;
+  for (const auto& f : fields_) out += fmt::format("{}={} ", f.name, value_text(f.target));
+  return out;
+}
+
+}  // namespace surveyor

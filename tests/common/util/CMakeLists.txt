@@ -1,0 +1,1 @@
+surveyor_add_test(test_util SOURCES config_table_test.cpp atomic_file_test.cpp LIBS surveyor_util)
