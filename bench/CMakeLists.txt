@@ -1,1 +1,6 @@
 # bench: filled in by its issue.
+
+# Transport: two-process Cyclone DDS figures on loopback; a plain executable (no Google Benchmark needed).
+add_executable(surveyor_transport_bench transport_bench.cpp)
+surveyor_target_defaults(surveyor_transport_bench)
+target_link_libraries(surveyor_transport_bench PRIVATE surveyor_dds surveyor_wire)
