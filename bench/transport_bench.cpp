@@ -122,18 +122,22 @@ int weights_learner(const Args& a) {
   w.params.resize(static_cast<std::size_t>(a.mb * 1e6 / sizeof(float)));
   w.layout = {{"flat", {static_cast<std::uint32_t>(w.params.size())}}};
   for (std::size_t i = 0; i < w.params.size(); ++i) w.params[i] = static_cast<float>(i % 1000) * 1e-3F;
+  std::vector<double> publish_ms;
   auto next = Clock::now();
   for (int v = 1; v <= a.count; ++v) {
     w.version = static_cast<std::uint64_t>(v);
     w.params[0] = static_cast<float>(v);
     w.checksum = wire::weights_checksum(w.params);
+    const auto t0 = Clock::now();
     writer.publish(w);
+    publish_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     next += std::chrono::milliseconds(a.period_ms);
     std::this_thread::sleep_until(next);  // publication pacing, not synchronisation
   }
   const auto report = actor.wait_for_line("received", 30s);
-  say(fmt::format("weights {:.2f} MB every {} ms: {}", static_cast<double>(w.params.size() * 4) / 1e6,
-                  a.period_ms, report.value_or("no report")));
+  say(fmt::format("weights {:.2f} MB every {} ms: publish() median {:.2f} ms; {}",
+                  static_cast<double>(w.params.size() * 4) / 1e6, a.period_ms, percentile(publish_ms, 0.5),
+                  report.value_or("no report")));
   return actor.wait() == 0 ? 0 : 1;
 }
 

@@ -42,9 +42,11 @@ struct TrajectoryLimits {
   std::chrono::milliseconds max_blocking_time{1000};  // a writer's publish() waits at most this for room
 };
 
-// Trajectories: reliable, keep-all, bounded by `limits`. When the learner does not take, the reader fills,
-// stops acknowledging, the writer's unacknowledged history reaches Cyclone's WhcHigh, and publish() blocks
-// (then times out): back-pressure, bounded memory, nothing silently lost.
+// Trajectories: reliable, keep-all, bounded by `limits` on both sides. When the learner does not take, its
+// reader fills and stops accepting, the writer's unacknowledged history reaches the same limits (or
+// Cyclone's WhcHigh bytes, whichever comes first) and publish() blocks, then times out: back-pressure,
+// bounded memory, nothing silently lost. (Measured: with max_samples 4, an actor process blocks after 5-9
+// chunks of 32 KB, far below WhcHigh's 8 MB.)
 [[nodiscard]] Qos trajectory_qos(const TrajectoryLimits& limits = {});
 
 // Status and heartbeats: reliable, volatile, keep-last 1 per key (actor id / run): a reader only ever wants

@@ -6,7 +6,7 @@ set_target_properties(surveyor_dds_test_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 
 surveyor_add_test(test_dds
   SOURCES entity_test.cpp participant_test.cpp pubsub_test.cpp backpressure_test.cpp liveliness_test.cpp
-          cluster_config_test.cpp
+          cluster_config_test.cpp waitset_test.cpp
   LIBS surveyor_dds surveyor_wire)
 target_compile_definitions(test_dds PRIVATE SURVEYOR_DDS_TEST_PEER="$<TARGET_FILE:surveyor_dds_test_peer>")
 add_dependencies(test_dds surveyor_dds_test_peer)
