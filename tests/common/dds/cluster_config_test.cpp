@@ -15,10 +15,7 @@
 namespace surveyor::dds {
 namespace {
 
-std::string cluster_xml_path() {
-  const char* root = std::getenv("SURVEYOR_SOURCE_DIR");
-  return std::string(root != nullptr ? root : ".") + "/deploy/cyclonedds/cluster.xml";
-}
+std::string cluster_xml_path() { return SURVEYOR_CLUSTER_XML; }
 
 // The file without its XML comments (Cyclone expands element and attribute values, never comments).
 std::string read_config(const std::string& path) {
