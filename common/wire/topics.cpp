@@ -1,6 +1,7 @@
 // The only file that sees the idlc-generated C structs (build-dds/proto/*.h).
 #include "common/wire/topics.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,22 @@ void borrow(Seq& seq, const std::vector<T>& values, const char* field) {
 }
 
 char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+// Wire enums -> generated C enums: an out-of-range value is a caller bug, refused before it reaches DDS.
+template <class CEnum, class Enum>
+CEnum to_c_enum(Enum value, Enum last, const char* field) {
+  if (static_cast<int>(value) > static_cast<int>(last)) {
+    throw std::invalid_argument(std::string("wire: ") + field + " has unknown value " +
+                                std::to_string(static_cast<int>(value)));
+  }
+  return static_cast<CEnum>(static_cast<int>(value));
+}
+
+// Generated C enums -> wire enums (uint8_t-based); values above 255 saturate, and the validators reject them.
+template <class Enum, class CEnum>
+Enum from_c_enum(CEnum value) {
+  return static_cast<Enum>(std::min<std::uint32_t>(static_cast<std::uint32_t>(value), 255));
+}
 
 template <class T, class Seq>
 void copy_out(const Seq& seq, std::vector<T>& out) {
@@ -104,7 +121,8 @@ dds_return_t TrajectoryTopic::encode(const Message& m, SampleVisitor visit, void
   s.obs_channels = m.obs_channels;
   s.obs_height = m.obs_height;
   s.obs_width = m.obs_width;
-  s.obs_encoding = static_cast<surveyor_ObservationEncoding>(m.obs_encoding);
+  s.obs_encoding = to_c_enum<surveyor_ObservationEncoding>(m.obs_encoding, ObservationEncoding::kPalette2Bit,
+                                                            "TrajectoryChunk.obs_encoding");
   borrow(s.observations, m.observations, "TrajectoryChunk.observations");
   borrow(s.actions, m.actions, "TrajectoryChunk.actions");
   borrow(s.log_probs, m.log_probs, "TrajectoryChunk.log_probs");
@@ -126,7 +144,7 @@ void TrajectoryTopic::decode(const void* sample, Message& out) {
   out.obs_channels = s.obs_channels;
   out.obs_height = s.obs_height;
   out.obs_width = s.obs_width;
-  out.obs_encoding = static_cast<ObservationEncoding>(s.obs_encoding);  // validate_chunk checks the range
+  out.obs_encoding = from_c_enum<ObservationEncoding>(s.obs_encoding);  // validate_chunk checks the range
   copy_out(s.observations, out.observations);
   copy_out(s.actions, out.actions);
   copy_out(s.log_probs, out.log_probs);
@@ -244,7 +262,7 @@ dds_return_t PredictReplyTopic::encode(const Message& m, SampleVisitor visit, vo
   surveyor_PredictReply s{};
   s.client_id = borrow(m.client_id);
   s.request_id = m.request_id;
-  s.status = static_cast<surveyor_PredictStatus>(m.status);
+  s.status = to_c_enum<surveyor_PredictStatus>(m.status, PredictStatus::kInternalError, "PredictReply.status");
   s.error = borrow(m.error);
   s.width = m.width;
   s.height = m.height;
@@ -258,7 +276,7 @@ void PredictReplyTopic::decode(const void* sample, Message& out) {
   const auto& s = *static_cast<const surveyor_PredictReply*>(sample);
   copy_out(s.client_id, out.client_id);
   out.request_id = s.request_id;
-  out.status = static_cast<PredictStatus>(s.status);
+  out.status = from_c_enum<PredictStatus>(s.status);
   copy_out(s.error, out.error);
   out.width = s.width;
   out.height = s.height;

@@ -2,7 +2,9 @@
 // one process; transient-local weights reach a late joiner; partitions keep runs apart.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "common/dds/participant.hpp"
 #include "common/dds/qos.hpp"
@@ -10,6 +12,7 @@
 #include "common/dds/run_scope.hpp"
 #include "common/dds/writer.hpp"
 #include "common/wire/topics.hpp"
+#include "common/wire/validation.hpp"
 #include "tests/common/dds/dds_test_support.hpp"
 #include "tests/common/wire/sample_messages.hpp"
 
@@ -83,6 +86,32 @@ TEST_F(PubSub, PreallocatedTakesReuseSamplesAcrossManyMessagesOfDifferentSizes) 
     writer.publish(sent.back());
   }
   EXPECT_EQ(take_at_least(reader, sent.size(), kWait), sent);
+}
+
+TEST_F(PubSub, MalformedChunksArriveAndAreRejectedByValidation) {
+  Reader<wire::TrajectoryTopic> reader(sub_run_, trajectory_qos());
+  Writer<wire::TrajectoryTopic> writer(pub_run_, trajectory_qos());
+  ASSERT_TRUE(writer.wait_for_readers(1, kWait));
+  auto nan_reward = sample::sample_chunk("a0", 0);
+  nan_reward.rewards[1] = std::numeric_limits<float>::quiet_NaN();
+  auto short_actions = sample::sample_chunk("a0", 1);
+  short_actions.actions.pop_back();
+  auto oversized = sample::sample_chunk("a0", 2, 64, 2);
+  writer.publish(nan_reward);
+  writer.publish(short_actions);
+  writer.publish(oversized);
+  writer.publish(sample::sample_chunk("a0", 3));
+  const auto got = take_at_least(reader, 4, kWait);
+  ASSERT_EQ(got.size(), 4U);
+  wire::ChunkLimits limits;
+  limits.max_steps = 32;
+  wire::RejectCounters rejects;
+  std::vector<std::uint64_t> accepted;
+  for (const auto& c : got) {
+    if (const auto bad = wire::validate_chunk(c, limits)) rejects.add(bad->reason); else accepted.push_back(c.chunk_seq);
+  }
+  EXPECT_EQ(accepted, std::vector<std::uint64_t>{3});
+  EXPECT_EQ(rejects.summary(), "oversized=1 wrong_length=1 non_finite=1");
 }
 
 TEST_F(PubSub, LateJoinerGetsExactlyTheLatestWeights) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "common/wire/checksum.hpp"
@@ -63,6 +64,15 @@ TEST(Conversion, DecodingIntoAReusedMessageReplacesEveryField) {
       },
       &reused);
   EXPECT_EQ(reused, small);
+}
+
+TEST(Conversion, EncodingRefusesEnumValuesTheIdlDoesNotDefine) {
+  auto c = testing::sample_chunk("a", 0);
+  c.obs_encoding = static_cast<ObservationEncoding>(2);
+  EXPECT_THROW((void)through_c_struct<TrajectoryTopic>(c), std::invalid_argument);
+  auto rp = testing::sample_predict_reply("c", 1);
+  rp.status = static_cast<PredictStatus>(4);
+  EXPECT_THROW((void)through_c_struct<PredictReplyTopic>(rp), std::invalid_argument);
 }
 
 TEST(Checksum, IsZlibCrc32OfTheLittleEndianBytes) {
