@@ -1,0 +1,41 @@
+#pragma once
+// A map set: many buildings (each with its start cell) in one compact file, plus where they came from so
+// evaluation can check that its maps were never trained on (see the seed policy in docs/DATA.md).
+//
+// File layout (version 1, all integers little-endian):
+//   header (32 bytes): magic "SVYMAPS\0" | u32 version | u32 CRC-32 of the payload |
+//                      u64 payload bytes | u64 compressed bytes
+//   zlib stream of the payload:
+//     str16 kind ("d1", "d2", "imported") | u64 seed | str32 source | u32 map count |
+//     per map: str16 name | u16 width | u16 height | u16 start x | u16 start y |
+//              obstacle bits | building bits   (row-major, bit i of the map in byte i/8 at bit i%8)
+// A 62 x 64 D1 map costs about 105 bytes after compression (50,000 maps: 5.2 MB).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/grid/map.hpp"
+
+namespace surveyor::maps {
+
+inline constexpr std::uint32_t kMapSetVersion = 1;
+
+struct MapSet {
+  std::string kind = "imported";  // "d1" / "d2" for generated sets, "imported" otherwise
+  std::uint64_t seed = 0;         // generator seed; 0 for imported sets
+  std::string source;             // "generated", or the imported files (and format), separated by "; "
+  std::vector<Map> maps;
+
+  [[nodiscard]] bool generated() const { return kind != "imported"; }
+};
+
+// Throws std::runtime_error naming `path` (and the map index) for a missing or unreadable file, bad magic,
+// unknown version, truncation, a checksum mismatch, corrupt compressed data, implausible counts or sizes,
+// or a map that fails validate_map.
+[[nodiscard]] MapSet read_map_set(const std::filesystem::path& path);
+
+// Validates every map first (throws naming the map), then writes with write_file_atomically.
+void write_map_set(const std::filesystem::path& path, const MapSet& set);
+
+}  // namespace surveyor::maps
