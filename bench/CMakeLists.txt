@@ -1,4 +1,7 @@
-# bench: filled in by its issue.
+# Micro-benchmarks (Google Benchmark) and throughput runs; results go to docs/BENCHMARKS.md.
+add_executable(surveyor_bench_sim sim_bench.cpp)
+surveyor_target_defaults(surveyor_bench_sim)
+target_link_libraries(surveyor_bench_sim PRIVATE surveyor_common benchmark::benchmark)
 
 # Transport: two-process Cyclone DDS figures on loopback; a plain executable (no Google Benchmark needed).
 add_executable(surveyor_transport_bench transport_bench.cpp)

@@ -1,4 +1,16 @@
-# The surveyor CLI: one file per subcommand, main.cpp only wires them together.
-add_executable(surveyor main.cpp commands.cpp cmd_maps.cpp cmd_eval.cpp)
+# The surveyor CLI: one file per subcommand in surveyor_tools (so tests can link them), a thin main.
+add_library(surveyor_tools STATIC
+  commands.cpp
+  cmd_maps.cpp
+  cmd_eval.cpp
+  cmd_tune_frontier.cpp
+  eval_results.cpp
+  eval_runner.cpp
+  path_figure.cpp
+  planner_factory.cpp)
+surveyor_target_defaults(surveyor_tools)
+target_link_libraries(surveyor_tools PUBLIC surveyor_common CLI11::CLI11)
+
+add_executable(surveyor main.cpp)
 surveyor_target_defaults(surveyor)
-target_link_libraries(surveyor PRIVATE surveyor_common CLI11::CLI11)
+target_link_libraries(surveyor PRIVATE surveyor_tools)

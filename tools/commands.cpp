@@ -14,6 +14,7 @@ int CommandTable::run_selected() const {
 void register_commands(CLI::App& app, CommandTable& table) {
   add_maps_command(app, table);
   add_eval_command(app, table);
+  add_tune_frontier_command(app, table);
 }
 
 }  // namespace surveyor::tools

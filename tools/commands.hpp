@@ -26,5 +26,6 @@ void register_commands(CLI::App& app, CommandTable& table);
 // One per subcommand file.
 void add_maps_command(CLI::App& app, CommandTable& table);  // tools/cmd_maps.cpp
 void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cpp
+void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
 
 }  // namespace surveyor::tools

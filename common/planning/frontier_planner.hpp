@@ -9,7 +9,12 @@
 //                  treated as open (stopping at known obstacles), each cell counted once;
 //        cost    = shortest-path steps from the agent over known free cells;
 //    in one of two forms: kLinear  score = utility - lambda * cost
-//                         kExp     score = utility * exp(-lambda * cost).
+//                         kExp     score = utility * exp(-lambda * cost)
+//                         kRate    score = utility / (cost + lambda)   (cells gained per step).
+// Two refinements, both on by default because they measured better on the tuning maps (docs/RESULTS.md):
+// `all_cells` scores every reachable known free cell, not only frontier cells (a cell one step back from
+// the frontier often sees more), and `path_gain_top_k` re-ranks the best goals by the unknown cells the
+// rays would cross from every cell of the path to them, so a goal whose path itself explores wins.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -26,12 +31,15 @@
 namespace surveyor::planning {
 
 enum class FrontierMode { kNearest, kCostUtility };
-enum class CostUtilityForm { kLinear, kExp };
+enum class CostUtilityForm { kLinear, kExp, kRate };
 
 struct FrontierConfig {
   FrontierMode mode = FrontierMode::kCostUtility;
   CostUtilityForm form = CostUtilityForm::kExp;
   double lambda = 0.3;  // cost weight; the shipped value is tuned on training maps (docs/RESULTS.md)
+  bool commit = false;     // keep the goal until reached or worthless instead of re-choosing every step
+  bool all_cells = false;
+  int path_gain_top_k = 0;  // re-rank this many best goals by the cells their whole path would expose  // candidates: every reachable known free cell (next-best-view), not just frontiers
 };
 
 class FrontierPlanner final : public Planner {
@@ -49,11 +57,21 @@ class FrontierPlanner final : public Planner {
 
  private:
   [[nodiscard]] double score(int utility, int cost) const;
+  void begin_count(const sim::KnowledgeMap& k);    // starts a fresh "each cell once" count
+  int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
+  int path_utility(const PlannerInput& input, int goal);
+
+  struct Candidate {
+    double score;
+    int cell;
+  };
 
   FrontierConfig config_;
   DistanceField field_;
   std::vector<std::uint32_t> stamp_;  // per-cell mark so each utility counts a cell once
   std::uint32_t stamp_value_ = 0;
+  std::vector<Candidate> candidates_;
+  std::vector<int> path_;
   int previous_goal_ = -1;
 };
 

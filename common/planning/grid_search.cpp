@@ -44,10 +44,11 @@ void DistanceField::compute(const sim::KnowledgeMap& knowledge, Cell from) {
   }
 }
 
-int DistanceField::first_action_towards(const sim::KnowledgeMap& knowledge, Cell goal) const {
+template <typename OnStep>
+void DistanceField::walk_back(const sim::KnowledgeMap& knowledge, Cell goal, OnStep&& on_step) const {
   const int w = knowledge.width();
   if (goal == from_ || distance(goal.y * w + goal.x) == kUnreachable) {
-    throw std::logic_error("DistanceField::first_action_towards: goal is the start or unreachable");
+    throw std::logic_error("DistanceField: path goal is the start or unreachable");
   }
   // Walk back from the goal along strictly decreasing distances; moves are reversible, so the reverse
   // of an allowed move is allowed too. The fixed action order makes the path deterministic.
@@ -59,12 +60,28 @@ int DistanceField::first_action_towards(const sim::KnowledgeMap& knowledge, Cell
       const Cell p = move_target(c, a);
       if (p.x < 0 || p.y < 0 || p.x >= w || p.y >= knowledge.height()) continue;
       if (distance(p.y * w + p.x) != d - 1 || !known_move_allowed(knowledge, c, a)) continue;
-      if (d == 1) return (a + 4) % kNumMoves;  // reverse of the step p -> c
+      on_step(p, (a + 4) % kNumMoves);  // the step p -> c is the reverse of c -> p
+      if (d == 1) return;
       c = p;
       stepped = true;
     }
-    if (!stepped) throw std::logic_error("DistanceField::first_action_towards: distance field is stale");
+    if (!stepped) throw std::logic_error("DistanceField: distance field is stale");
   }
+}
+
+int DistanceField::first_action_towards(const sim::KnowledgeMap& knowledge, Cell goal) const {
+  int action = -1;
+  walk_back(knowledge, goal, [&](Cell, int a) { action = a; });
+  return action;
+}
+
+void DistanceField::path_from_goal(const sim::KnowledgeMap& knowledge, Cell goal, std::vector<int>& cells) const {
+  cells.clear();
+  const int w = knowledge.width();
+  cells.push_back(goal.y * w + goal.x);
+  walk_back(knowledge, goal, [&](Cell previous, int) {
+    if (previous != from_) cells.push_back(previous.y * w + previous.x);
+  });
 }
 
 bool is_frontier(const sim::KnowledgeMap& k, int x, int y) {

@@ -23,8 +23,14 @@ class DistanceField {
   [[nodiscard]] const std::vector<int>& order() const { return order_; }
   // The first action of a shortest path from `from` to `goal` (reachable, != from).
   [[nodiscard]] int first_action_towards(const sim::KnowledgeMap& knowledge, Cell goal) const;
+  // The cells of that shortest path, goal first, ending with the cell next to `from` (from excluded).
+  void path_from_goal(const sim::KnowledgeMap& knowledge, Cell goal, std::vector<int>& cells) const;
 
  private:
+  // Calls on_step(previous cell, action previous -> next) for each step of the path, goal end first.
+  template <typename OnStep>
+  void walk_back(const sim::KnowledgeMap& knowledge, Cell goal, OnStep&& on_step) const;
+
   Cell from_;
   std::vector<std::int32_t> dist_;
   std::vector<int> order_;

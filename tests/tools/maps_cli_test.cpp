@@ -23,9 +23,7 @@ struct Result {
 
 // Runs `surveyor <args>` with output captured in a file inside `dir`.
 Result run_surveyor(const TempDir& dir, const std::string& args) {
-  // SURVEYOR_BIN_DIR from the test environment, else the build tree this test was built in.
-  const char* bin = std::getenv("SURVEYOR_BIN_DIR");
-  const std::string exe = std::string(bin != nullptr ? bin : SURVEYOR_TEST_BIN_DIR) + "/surveyor";
+  const std::string exe = std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor";
   const auto log = dir.file("cli.log");
   const std::string cmd = "'" + exe + "' " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());

@@ -25,11 +25,8 @@ std::string error_of(F&& f) {
   return "";
 }
 
-// SURVEYOR_SOURCE_DIR from the test environment, else the source tree this binary was built from.
-std::filesystem::path source_dir() {
-  const char* dir = std::getenv("SURVEYOR_SOURCE_DIR");
-  return dir != nullptr ? std::filesystem::path(dir) : std::filesystem::path(SURVEYOR_TEST_SOURCE_DIR);
-}
+// The source tree this binary was built from (a compile definition of every test).
+std::filesystem::path source_dir() { return SURVEYOR_TEST_SOURCE_DIR; }
 
 std::filesystem::path test_data(const char* name) { return source_dir() / "tests/data/maps" / name; }
 

@@ -1,0 +1,191 @@
+#include "tools/eval_results.hpp"
+
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "common/util/atomic_file.hpp"
+
+namespace surveyor::tools {
+namespace {
+
+struct MeanStd {
+  double mean = 0.0;
+  double std = 0.0;
+};
+
+MeanStd mean_std(const std::vector<double>& v) {
+  if (v.empty()) return {};
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double sq = 0.0;
+  for (const double x : v) sq += (x - mean) * (x - mean);
+  return {mean, std::sqrt(sq / static_cast<double>(v.size()))};
+}
+
+template <typename T>
+T field(const nlohmann::json& j, const char* name, std::string_view source) {
+  if (!j.is_object() || !j.contains(name)) throw std::runtime_error(fmt::format("{}: missing field '{}'", source, name));
+  try {
+    return j.at(name).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error(fmt::format("{}: field '{}' has the wrong type", source, name));
+  }
+}
+
+}  // namespace
+
+EvalSummary summarize(const EvalRun& run) {
+  EvalSummary s;
+  s.maps = static_cast<int>(run.episodes.size());
+  std::vector<double> steps;
+  double exposure = 0.0;
+  double decision = 0.0;
+  long total_steps = 0;
+  for (const auto& e : run.episodes) {
+    if (e.success) steps.push_back(e.steps);
+    exposure += e.final_exposure;
+    decision += e.decision_seconds;
+    total_steps += e.steps;
+  }
+  s.successes = static_cast<int>(steps.size());
+  s.success_rate = s.maps > 0 ? static_cast<double>(s.successes) / s.maps : 0.0;
+  const MeanStd ms = mean_std(steps);
+  s.mean_steps = ms.mean;
+  s.std_steps = ms.std;
+  s.mean_final_exposure = s.maps > 0 ? exposure / s.maps : 0.0;
+  s.mean_decision_ms = total_steps > 0 ? 1e3 * decision / static_cast<double>(total_steps) : 0.0;
+  return s;
+}
+
+nlohmann::json to_json(const EvalRun& run) {
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const auto& e : run.episodes) {
+    nlohmann::json path = nlohmann::json::array();
+    for (const Cell& c : e.path) path.push_back({c.x, c.y});
+    episodes.push_back({{"map_id", e.map_id},
+                        {"steps", e.steps},
+                        {"success", e.success},
+                        {"gave_up", e.gave_up},
+                        {"collisions", e.collisions},
+                        {"final_exposure", e.final_exposure},
+                        {"exposure_curve", e.exposure_curve},
+                        {"path", path}});
+  }
+  const EvalSummary s = summarize(run);
+  return {{"planner", run.planner},
+          {"planner_detail", run.planner_detail},
+          {"map_set", run.map_set},
+          {"target", run.target},
+          {"max_steps", run.max_steps},
+          {"summary",
+           {{"maps", s.maps},
+            {"successes", s.successes},
+            {"success_rate", s.success_rate},
+            {"mean_steps", s.mean_steps},
+            {"std_steps", s.std_steps},
+            {"mean_final_exposure", s.mean_final_exposure},
+            {"mean_decision_ms", s.mean_decision_ms}}},
+          {"episodes", episodes}};
+}
+
+EvalRun eval_run_from_json(const nlohmann::json& j, std::string_view source) {
+  EvalRun run;
+  run.planner = field<std::string>(j, "planner", source);
+  run.planner_detail = j.value("planner_detail", "");
+  run.map_set = field<std::string>(j, "map_set", source);
+  run.target = field<double>(j, "target", source);
+  run.max_steps = field<int>(j, "max_steps", source);
+  const auto& episodes = j.contains("episodes") ? j.at("episodes") : nlohmann::json();
+  if (!episodes.is_array()) throw std::runtime_error(fmt::format("{}: missing array 'episodes'", source));
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    const std::string where = fmt::format("{}: episodes[{}]", source, i);
+    planning::EpisodeRecord e;
+    e.map_id = field<std::string>(episodes[i], "map_id", where);
+    e.steps = field<int>(episodes[i], "steps", where);
+    e.success = field<bool>(episodes[i], "success", where);
+    e.final_exposure = field<double>(episodes[i], "final_exposure", where);
+    if (episodes[i].contains("exposure_curve")) e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
+    run.episodes.push_back(std::move(e));
+  }
+  return run;
+}
+
+EvalRun read_eval_run(const std::string& path) {
+  const std::string text = read_file(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: not valid JSON: {}", path, e.what()));
+  }
+  return eval_run_from_json(j, path);
+}
+
+std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
+  // Group key: (map set, target). std::map keeps the output order stable.
+  std::map<std::tuple<std::string, double>, std::vector<const EvalRun*>> groups;
+  for (const auto& r : runs) groups[{r.map_set, r.target}].push_back(&r);
+  std::vector<CompareRow> rows;
+  for (const auto& [key, group] : groups) {
+    const EvalRun* base = nullptr;
+    for (const EvalRun* r : group) {
+      if (r->planner == "frontier") base = r;
+    }
+    if (base == nullptr) {
+      throw std::runtime_error(fmt::format("compare: no 'frontier' run for map set {} at target {}", std::get<0>(key), std::get<1>(key)));
+    }
+    // Maps on which every run of the group succeeded.
+    std::map<std::string, int> success_count;
+    std::set<std::string> base_maps;
+    for (const auto& e : base->episodes) base_maps.insert(e.map_id);
+    for (const EvalRun* r : group) {
+      std::set<std::string> maps;
+      for (const auto& e : r->episodes) {
+        maps.insert(e.map_id);
+        if (e.success) ++success_count[e.map_id];
+      }
+      if (maps != base_maps) {
+        throw std::runtime_error(fmt::format("compare: run '{}' covers other maps than the frontier run ({} vs {} maps)",
+                                             r->planner, maps.size(), base_maps.size()));
+      }
+    }
+    std::map<std::string, int> base_steps;
+    for (const auto& e : base->episodes) base_steps[e.map_id] = e.steps;
+    for (const EvalRun* r : group) {
+      std::vector<double> reductions;
+      for (const auto& e : r->episodes) {
+        if (success_count[e.map_id] != static_cast<int>(group.size())) continue;
+        const int b = base_steps[e.map_id];
+        reductions.push_back(b > 0 ? 1.0 - static_cast<double>(e.steps) / b : 0.0);
+      }
+      const MeanStd ms = mean_std(reductions);
+      rows.push_back(CompareRow{r->planner, r->map_set, r->target, static_cast<int>(reductions.size()), ms.mean, ms.std,
+                                summarize(*r).success_rate, r == base});
+    }
+  }
+  return rows;
+}
+
+std::string format_compare_table(const std::vector<CompareRow>& rows) {
+  std::string out = fmt::format("{:<28} {:>7} {:<16} {:>6} {:>22} {:>9}\n", "map set", "target", "planner", "maps",
+                                "reduction mean (std)", "[success]");
+  for (const auto& r : rows) {
+    const std::string reduction = r.baseline ? std::string("baseline") : fmt::format("{:.2f}% ({:.2f}%)", 100 * r.mean_reduction, 100 * r.std_reduction);
+    out += fmt::format("{:<28} {:>6.0f}% {:<16} {:>6} {:>22} {:>8.0f}%\n", r.map_set, 100 * r.target, r.planner, r.common_maps,
+                       reduction, 100 * r.success_rate);
+  }
+  return out;
+}
+
+std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
+  return fmt::format("{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  decision {:.3f} ms/step",
+                     run.planner, 100 * run.target, s.maps, 100 * s.success_rate, s.mean_steps, s.std_steps,
+                     100 * s.mean_final_exposure, s.mean_decision_ms);
+}
+
+}  // namespace surveyor::tools
