@@ -36,10 +36,10 @@ enum class CostUtilityForm { kLinear, kExp, kRate };
 struct FrontierConfig {
   FrontierMode mode = FrontierMode::kCostUtility;
   CostUtilityForm form = CostUtilityForm::kExp;
-  double lambda = 0.3;  // cost weight; the shipped value is tuned on training maps (docs/RESULTS.md)
+  double lambda = 0.3;     // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
   bool commit = false;     // keep the goal until reached or worthless instead of re-choosing every step
-  bool all_cells = false;
-  int path_gain_top_k = 0;  // re-rank this many best goals by the cells their whole path would expose  // candidates: every reachable known free cell (next-best-view), not just frontiers
+  bool all_cells = true;   // candidates: every reachable known free cell (next-best-view), not just frontiers
+  int path_gain_top_k = 32;  // re-rank this many best goals by the cells their whole path would expose
 };
 
 class FrontierPlanner final : public Planner {
