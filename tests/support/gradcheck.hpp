@@ -1,0 +1,139 @@
+#pragma once
+// Gradient checks by central differences, in the manner of tiny-dnn: every (or every k-th) entry of an
+// input or parameter is nudged by +-eps, the loss is re-evaluated, and the slope is compared with the
+// analytic gradient by relative error |a - n| / max(|a|, |n|, floor). The floor keeps entries whose true
+// gradient is ~0 from failing on rounding noise: below it the comparison is effectively absolute.
+//
+// Tolerance (kGradTolerance = 1e-2): the layers compute in float32 while the loss is summed in double.
+// With eps = 5e-3 on O(1) values the float rounding of the forward pass moves the difference quotient by
+// up to ~2e-4, a few 1e-3 of the floor (5e-2). A ReLU kink within eps of an entry makes the quotient
+// meaningless (it averages two slopes); such an entry shows as one-sided slopes that differ by at least the
+// error, is counted as `nonsmooth` and left out. In a ReLU network every weight feeds dozens of units, so a
+// few percent of entries sit near some kink; checks allow up to 20% and every other entry must pass.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "common/nn/graph.hpp"
+#include "common/nn/rng.hpp"
+
+namespace surveyor::testing {
+
+inline constexpr double kGradTolerance = 1e-2;
+
+struct GradCheckOptions {
+  double eps = 5e-3;        // nudge
+  double floor = 5e-2;      // denominators never go below this
+  std::size_t max_entries = 400;  // check at most this many entries per tensor (evenly spaced)
+};
+
+struct GradCheckResult {
+  double worst_error = 0.0;
+  std::string worst_entry;  // "conv.weight[17]"
+  double analytic = 0.0;
+  double numeric = 0.0;
+  std::size_t checked = 0;
+  std::size_t nonsmooth = 0;  // entries skipped because a kink lies within eps
+
+  void merge(const GradCheckResult& other) {
+    const std::size_t total = checked + other.checked;
+    const std::size_t skipped = nonsmooth + other.nonsmooth;
+    if (other.worst_error > worst_error || worst_entry.empty()) *this = other;
+    checked = total;
+    nonsmooth = skipped;
+  }
+  [[nodiscard]] bool ok(double tolerance = kGradTolerance) const {
+    return worst_error < tolerance && nonsmooth * 5 <= checked;  // at most 20% of entries near a kink
+  }
+  [[nodiscard]] std::string describe() const {
+    return fmt::format(
+        "worst relative error {:.3g} at {} (analytic {:.6g}, numeric {:.6g}; {} entries checked, {} near a kink)",
+        worst_error, worst_entry, analytic, numeric, checked, nonsmooth);
+  }
+};
+
+// Compares `analytic` (dL/dvalues) with central differences of `loss` over `values`.
+inline GradCheckResult check_gradient(std::span<float> values, std::span<const float> analytic,
+                                      const std::function<double()>& loss, const std::string& name,
+                                      const GradCheckOptions& options = {}) {
+  GradCheckResult result;
+  const std::size_t stride = std::max<std::size_t>(1, values.size() / options.max_entries);
+  auto relative = [&](double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), options.floor}); };
+  const double base = loss();
+  for (std::size_t i = 0; i < values.size(); i += stride) {
+    const float saved = values[i];
+    values[i] = static_cast<float>(saved + options.eps);
+    const double up = loss();
+    values[i] = static_cast<float>(saved - options.eps);
+    const double down = loss();
+    values[i] = saved;
+    const double numeric = (up - down) / (2.0 * options.eps);
+    const double a = analytic[i];
+    const double error = relative(a, numeric);
+    ++result.checked;
+    // One-sided slopes differ by about the slope jump when a kink lies within eps. If that jump alone can
+    // explain the disagreement, the entry says nothing about the gradient: skip it (and count it).
+    const double jump = std::abs((up - base) - (base - down)) / options.eps;
+    if (error >= kGradTolerance && jump >= std::abs(a - numeric)) {
+      ++result.nonsmooth;
+      continue;
+    }
+    if (error > result.worst_error || result.worst_entry.empty()) {
+      result.worst_error = error;
+      result.worst_entry = fmt::format("{}[{}]", name, i);
+      result.analytic = a;
+      result.numeric = numeric;
+    }
+  }
+  return result;
+}
+
+// Checks a whole graph: L = sum_i r_i * output_i with fixed random r, against the gradients backward
+// gives for every parameter tensor and for the input.
+inline GradCheckResult check_graph(nn::Graph& graph, nn::Tensor& input, std::uint64_t seed = 7,
+                                   const GradCheckOptions& options = {}) {
+  const nn::Tensor& out = graph.forward(input);
+  nn::Tensor weights(out.batch(), out.shape());
+  nn::Rng rng(seed);
+  for (float& w : weights.values()) w = static_cast<float>(rng.uniform() * 2.0 - 1.0);
+  auto loss = [&]() {
+    const nn::Tensor& y = graph.forward(input);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < y.size(); ++i) sum += static_cast<double>(weights.data()[i]) * y.data()[i];
+    return sum;
+  };
+  graph.forward(input);
+  graph.parameters().zero_grads();
+  nn::Tensor grad_out = weights;
+  nn::Tensor grad_in;
+  graph.backward(grad_out, &grad_in);
+  // Copies, because the finite differences below run forward passes that reuse the graph's buffers.
+  const std::vector<float> input_grad(grad_in.values().begin(), grad_in.values().end());
+  const std::vector<float> param_grads(graph.parameters().grads().begin(), graph.parameters().grads().end());
+
+  GradCheckResult result = check_gradient(input.values(), input_grad, loss, "input", options);
+  auto& store = graph.parameters();
+  for (std::size_t p = 0; p < store.layout().size(); ++p) {
+    const auto& info = store.layout()[p];
+    result.merge(check_gradient(store.value(static_cast<int>(p)),
+                                std::span<const float>(param_grads.data() + info.offset, info.size), loss,
+                                info.name, options));
+  }
+  return result;
+}
+
+// Fills a tensor with uniform values in [lo, hi).
+inline void fill_uniform(nn::Tensor& t, nn::Rng& rng, float lo = -1.0f, float hi = 1.0f) {
+  for (float& v : t.values()) v = lo + (hi - lo) * static_cast<float>(rng.uniform());
+}
+inline void fill_uniform(std::span<float> values, nn::Rng& rng, float lo = -1.0f, float hi = 1.0f) {
+  for (float& v : values) v = lo + (hi - lo) * static_cast<float>(rng.uniform());
+}
+
+}  // namespace surveyor::testing
