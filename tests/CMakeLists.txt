@@ -21,4 +21,5 @@ function(surveyor_add_test name)
 endfunction()
 
 add_subdirectory(common)
+add_subdirectory(learner)
 add_subdirectory(tools)

@@ -27,5 +27,6 @@ void register_commands(CLI::App& app, CommandTable& table);
 void add_maps_command(CLI::App& app, CommandTable& table);  // tools/cmd_maps.cpp
 void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cpp
 void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
+void add_train_command(CLI::App& app, CommandTable& table);  // tools/cmd_train.cpp
 
 }  // namespace surveyor::tools

@@ -1,0 +1,86 @@
+#include "learner/ppo_config.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace surveyor::learner {
+
+ConfigTable ppo_config_table(PpoConfig& c) {
+  ConfigTable t;
+  t.add("target_exposure", &c.target_exposure, "episode succeeds at this exposure, (0, 1]");
+  t.add("max_steps", &c.max_steps, "episode step limit");
+  t.add("collision_penalty", &c.collision_penalty, "l: extra penalty of a collision");
+  t.add("exposure_reward_scale", &c.exposure_reward_scale, "d: reward per newly exposed cell at E = 1");
+  t.add("obs_window", &c.obs_window, "agent-centred crop side in cells");
+  t.add("obs_output", &c.obs_output, "network input side in pixels");
+  t.add("obs_pooling", &c.obs_pooling, "pooling of the crop: max | mean");
+  t.add("obs_scale", &c.obs_scale, "network input = cell value * obs_scale");
+  t.add("random_start", &c.random_start, "training episodes start on a random free cell");
+  t.add("num_envs", &c.num_envs, "environments stepped together");
+  t.add("num_steps", &c.num_steps, "rollout length per env per update");
+  t.add("total_env_steps", &c.total_env_steps, "training budget in env steps");
+  t.add("seed", &c.seed, "seed of weights, sampling and env choice");
+  t.add("learning_rate", &c.learning_rate, "Adam step size");
+  t.add("anneal_lr", &c.anneal_lr, "anneal the learning rate linearly to 0");
+  t.add("gamma", &c.gamma, "discount factor");
+  t.add("gae_lambda", &c.gae_lambda, "GAE lambda");
+  t.add("num_minibatches", &c.num_minibatches, "minibatches per epoch");
+  t.add("update_epochs", &c.update_epochs, "epochs per rollout");
+  t.add("norm_adv", &c.norm_adv, "normalise advantages per minibatch");
+  t.add("clip_coef", &c.clip_coef, "surrogate clipping coefficient");
+  t.add("clip_vloss", &c.clip_vloss, "clip the value loss");
+  t.add("ent_coef", &c.ent_coef, "entropy bonus coefficient");
+  t.add("vf_coef", &c.vf_coef, "value loss coefficient");
+  t.add("max_grad_norm", &c.max_grad_norm, "global gradient-norm clip");
+  t.add("reward_scale", &c.reward_scale, "PPO trains on reward * reward_scale");
+  t.add("threads", &c.threads, "NN threads of the learner");
+  t.add("checkpoint_every", &c.checkpoint_every, "updates between checkpoints (0 = end only)");
+  t.add("keep_checkpoints", &c.keep_checkpoints, "periodic checkpoints kept");
+  t.add("log_every_seconds", &c.log_every_seconds, "seconds between progress lines");
+  return t;
+}
+
+void validate(const PpoConfig& c) {
+  auto bad = [](const char* field, const auto& value, const char* rule) {
+    throw std::invalid_argument(fmt::format("config field '{}' = {} {}", field, value, rule));
+  };
+  if (!(c.target_exposure > 0.0 && c.target_exposure <= 1.0)) bad("target_exposure", c.target_exposure, "is outside (0, 1]");
+  if (!(c.obs_scale > 0.0F)) bad("obs_scale", c.obs_scale, "must be > 0");
+  if (c.num_envs < 1) bad("num_envs", c.num_envs, "must be >= 1");
+  if (c.num_steps < 1) bad("num_steps", c.num_steps, "must be >= 1");
+  if (c.num_minibatches < 1 || c.batch_size() % c.num_minibatches != 0) {
+    bad("num_minibatches", c.num_minibatches, "must divide num_envs * num_steps");
+  }
+  if (c.update_epochs < 1) bad("update_epochs", c.update_epochs, "must be >= 1");
+  if (c.total_env_steps < c.batch_size()) bad("total_env_steps", c.total_env_steps, "is smaller than one rollout");
+  if (!(c.learning_rate > 0.0)) bad("learning_rate", c.learning_rate, "must be > 0");
+  if (!(c.gamma > 0.0F && c.gamma <= 1.0F)) bad("gamma", c.gamma, "is outside (0, 1]");
+  if (!(c.gae_lambda >= 0.0F && c.gae_lambda <= 1.0F)) bad("gae_lambda", c.gae_lambda, "is outside [0, 1]");
+  if (!(c.clip_coef > 0.0F)) bad("clip_coef", c.clip_coef, "must be > 0");
+  if (!(c.max_grad_norm > 0.0F)) bad("max_grad_norm", c.max_grad_norm, "must be > 0");
+  if (!(c.reward_scale > 0.0F)) bad("reward_scale", c.reward_scale, "must be > 0");
+  if (c.threads < 1 || c.threads > 64) bad("threads", c.threads, "is outside 1..64");
+  if (c.checkpoint_every < 0) bad("checkpoint_every", c.checkpoint_every, "must be >= 0");
+  if (c.keep_checkpoints < 1) bad("keep_checkpoints", c.keep_checkpoints, "must be >= 1");
+  // The simulator and observation validate their own parts with their own messages.
+  sim::validate_env_config(vec_env_config(c, 1, 0).env);
+  sim::validate_observation_config(vec_env_config(c, 1, 0).observation);
+}
+
+rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t seed) {
+  rl::VecEnvConfig v;
+  v.env.target_exposure = c.target_exposure;
+  v.env.max_steps = c.max_steps;
+  v.env.collision_penalty = c.collision_penalty;
+  v.env.exposure_reward_scale = c.exposure_reward_scale;
+  v.observation.window = c.obs_window;
+  v.observation.output = c.obs_output;
+  v.observation.pooling = sim::parse_pooling(c.obs_pooling);
+  v.num_envs = num_envs;
+  v.seed = seed;
+  v.random_start = c.random_start;
+  return v;
+}
+
+}  // namespace surveyor::learner

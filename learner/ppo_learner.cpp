@@ -1,0 +1,139 @@
+#include "learner/ppo_learner.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace surveyor::learner {
+
+double explained_variance(std::span<const float> values, std::span<const float> returns) {
+  const auto n = static_cast<double>(returns.size());
+  double mean_r = 0.0, mean_d = 0.0;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    mean_r += returns[i];
+    mean_d += returns[i] - values[i];
+  }
+  mean_r /= n;
+  mean_d /= n;
+  double var_r = 0.0, var_d = 0.0;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    var_r += (returns[i] - mean_r) * (returns[i] - mean_r);
+    const double d = returns[i] - values[i] - mean_d;
+    var_d += d * d;
+  }
+  return var_r == 0.0 ? std::nan("") : 1.0 - var_d / var_r;
+}
+
+PpoLearner::PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_t seed)
+    : config_(config), policy_(&policy), adam_(policy.graph().parameters().flat_size()), rng_(seed ^ 0x5EEDF00DULL) {
+  validate(config_);
+}
+
+void PpoLearner::gather(std::span<const int> indices) {
+  const std::size_t pixels = static_cast<std::size_t>(policy_->observation().pixels());
+  const std::size_t n = indices.size();
+  mb_obs_.resize(n * pixels);
+  mb_actions_.resize(n);
+  mb_log_probs_.resize(n);
+  mb_values_.resize(n);
+  mb_advantages_.resize(n);
+  mb_returns_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(indices[k]);
+    std::memcpy(mb_obs_.data() + k * pixels, observations_.data() + i * pixels, pixels);
+    mb_actions_[k] = actions_[i];
+    mb_log_probs_[k] = log_probs_[i];
+    mb_values_[k] = values_[i];
+    mb_advantages_[k] = advantages_[i];
+    mb_returns_[k] = returns_[i];
+  }
+  if (config_.norm_adv && n > 1) {
+    const double mean = std::accumulate(mb_advantages_.begin(), mb_advantages_.end(), 0.0) / static_cast<double>(n);
+    double sq = 0.0;
+    for (const float a : mb_advantages_) sq += (a - mean) * (a - mean);
+    const double std = std::sqrt(sq / static_cast<double>(n - 1));  // torch.std is unbiased
+    for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
+  }
+}
+
+UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, double progress) {
+  const std::size_t pixels = static_cast<std::size_t>(policy_->observation().pixels());
+  // Flatten every chunk into one batch, with GAE computed per chunk on the scaled rewards.
+  std::size_t total = 0;
+  for (const auto& c : chunks) {
+    if (static_cast<std::size_t>(c.observation_size) != pixels) {
+      throw std::invalid_argument(fmt::format("PpoLearner::update: chunk {} of '{}' has {}-byte observations, the policy takes {}",
+                                              c.sequence, c.actor_id, c.observation_size, pixels));
+    }
+    total += c.transitions();
+  }
+  if (total == 0) throw std::invalid_argument("PpoLearner::update: no transitions");
+  observations_.resize(total * pixels);
+  actions_.resize(total);
+  log_probs_.resize(total);
+  values_.resize(total);
+  advantages_.resize(total);
+  returns_.resize(total);
+  std::size_t offset = 0;
+  std::vector<float> scaled;
+  for (const auto& c : chunks) {
+    const std::size_t n = c.transitions();
+    scaled.resize(n);
+    for (std::size_t i = 0; i < n; ++i) scaled[i] = c.rewards[i] * config_.reward_scale;
+    rl::compute_gae(scaled, c.values, c.dones, c.bootstrap_values, c.num_steps, c.num_envs,
+                    rl::GaeParams{config_.gamma, config_.gae_lambda}, std::span(advantages_).subspan(offset, n),
+                    std::span(returns_).subspan(offset, n));
+    std::memcpy(observations_.data() + offset * pixels, c.observations.data(), n * pixels);
+    std::memcpy(actions_.data() + offset, c.actions.data(), n);
+    std::memcpy(log_probs_.data() + offset, c.log_probs.data(), n * sizeof(float));
+    std::memcpy(values_.data() + offset, c.values.data(), n * sizeof(float));
+    offset += n;
+  }
+
+  UpdateMetrics metrics;
+  metrics.explained_variance = explained_variance(values_, returns_);
+  metrics.learning_rate = config_.anneal_lr ? config_.learning_rate * std::max(0.0, 1.0 - progress) : config_.learning_rate;
+  const std::size_t minibatch = std::max<std::size_t>(1, total / static_cast<std::size_t>(config_.num_minibatches));
+  std::vector<int> order(total);
+  nn::ParameterStore& params = policy_->graph().parameters();
+  double grad_norm_sum = 0.0;
+  for (int epoch = 0; epoch < config_.update_epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), 0);
+    for (std::size_t i = total - 1; i > 0; --i) std::swap(order[i], order[rng_.next() % (i + 1)]);  // Fisher-Yates
+    for (std::size_t start = 0; start + minibatch <= total; start += minibatch) {
+      gather(std::span<const int>(order).subspan(start, minibatch));
+      const int b = static_cast<int>(minibatch);
+      const std::span<const float> out = policy_->forward(mb_obs_, b);
+      grad_.resize(b, nn::Shape{1, 1, rl::kNetOutputs});
+      const PpoLossMetrics m = ppo_loss(out, PpoBatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
+                                        PpoLossParams{config_.clip_coef, config_.clip_vloss, config_.ent_coef, config_.vf_coef},
+                                        grad_.values());
+      params.zero_grads();
+      policy_->graph().backward(grad_);
+      grad_norm_sum += clip_grad_norm(params.grads(), config_.max_grad_norm);
+      adam_.step(params.values(), params.grads(), metrics.learning_rate);
+      metrics.loss.loss += m.loss;
+      metrics.loss.policy_loss += m.policy_loss;
+      metrics.loss.value_loss += m.value_loss;
+      metrics.loss.entropy += m.entropy;
+      metrics.loss.approx_kl += m.approx_kl;
+      metrics.loss.clipfrac += m.clipfrac;
+      ++metrics.minibatches;
+    }
+    ++metrics.epochs_run;
+  }
+  const double k = std::max(1, metrics.minibatches);
+  metrics.loss.loss /= k;
+  metrics.loss.policy_loss /= k;
+  metrics.loss.value_loss /= k;
+  metrics.loss.entropy /= k;
+  metrics.loss.approx_kl /= k;
+  metrics.loss.clipfrac /= k;
+  metrics.grad_norm = grad_norm_sum / k;
+  return metrics;
+}
+
+}  // namespace surveyor::learner

@@ -1,0 +1,63 @@
+#pragma once
+// The PPO update (CleanRL's ppo.py, step for step): GAE on the chunks, then update_epochs passes of
+// shuffled minibatches, each a forward, the clipped loss, backward, global-norm clipping and an Adam step.
+// It knows nothing of DDS: the local trainer hands it chunks directly, the distributed learner after
+// taking them off the wire.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/nn/rng.hpp"
+#include "common/rl/gae.hpp"
+#include "common/rl/policy.hpp"
+#include "common/rl/rollout.hpp"
+#include "learner/adam.hpp"
+#include "learner/ppo_config.hpp"
+#include "learner/ppo_loss.hpp"
+
+namespace surveyor::learner {
+
+struct UpdateMetrics {
+  PpoLossMetrics loss;              // averaged over the update's minibatches
+  double explained_variance = 0.0;  // 1 - Var(R - V) / Var(R) over the batch
+  double learning_rate = 0.0;
+  double grad_norm = 0.0;           // mean pre-clip global norm
+  int minibatches = 0;
+  int epochs_run = 0;
+};
+
+class PpoLearner {
+ public:
+  // `policy` is the network being trained (the learner's own copy); must outlive the learner.
+  PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_t seed);
+
+  // One PPO update on `chunks` (any number, any T x N each). `progress` in [0, 1] anneals the learning
+  // rate: lr = learning_rate * (1 - progress) when anneal_lr.
+  UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, double progress);
+
+  [[nodiscard]] Adam& optimizer() { return adam_; }
+  [[nodiscard]] const Adam& optimizer() const { return adam_; }
+  [[nodiscard]] nn::Rng& rng() { return rng_; }
+  [[nodiscard]] const nn::Rng& rng() const { return rng_; }
+
+ private:
+  void gather(std::span<const int> indices);
+
+  PpoConfig config_;
+  rl::Policy* policy_;
+  Adam adam_;
+  nn::Rng rng_;  // minibatch shuffling
+  // The flattened batch.
+  std::vector<std::uint8_t> observations_;
+  std::vector<std::uint8_t> actions_;
+  std::vector<float> log_probs_, values_, advantages_, returns_;
+  // One minibatch.
+  std::vector<std::uint8_t> mb_obs_, mb_actions_;
+  std::vector<float> mb_log_probs_, mb_values_, mb_advantages_, mb_returns_;
+  nn::Tensor grad_;
+};
+
+// Fraction of the variance of `returns` that `values` explain: 1 - Var(R - V) / Var(R) (NaN if Var(R) = 0).
+[[nodiscard]] double explained_variance(std::span<const float> values, std::span<const float> returns);
+
+}  // namespace surveyor::learner

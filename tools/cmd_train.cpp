@@ -1,0 +1,77 @@
+// surveyor train --local: one-process PPO training (every component but the transport).
+//   surveyor train --local --maps train.mapset --target 0.98 [--config ppo.yaml] [--key=value ...]
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/maps/map_set.hpp"
+#include "learner/local_trainer.hpp"
+#include "tools/commands.hpp"
+
+namespace surveyor::tools {
+namespace {
+
+struct TrainOptions {
+  bool local = false;
+  std::string maps;
+  double target = -1.0;  // unset: keep the config's value
+  std::string config_file;
+  std::string run_dir = "runs/local";
+  std::string resume;
+  std::int64_t stop_after_updates = -1;
+  bool help_config = false;
+};
+
+int run_train(CLI::App& cmd, const TrainOptions& o) {
+  learner::PpoConfig config;
+  ConfigTable table = learner::ppo_config_table(config);
+  if (o.help_config) {
+    fmt::print("PPO config fields (set in --config FILE or as --key=value):\n{}", table.help());
+    return 0;
+  }
+  if (!o.local) throw std::invalid_argument("train: only --local is implemented here; distributed training is surveyor launch");
+  if (o.maps.empty()) throw std::invalid_argument("train: --maps FILE is required");
+  if (!o.config_file.empty()) table.load_file(o.config_file);
+  for (const std::string& extra : cmd.remaining()) {
+    if (extra.rfind("--", 0) != 0) throw std::invalid_argument(fmt::format("train: unexpected argument '{}'", extra));
+    table.set_assignment(std::string_view(extra).substr(2));
+  }
+  if (o.target >= 0.0) config.target_exposure = o.target;
+  learner::validate(config);
+  maps::MapSet set = maps::read_map_set(o.maps);
+  if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", o.maps));
+  learner::LocalTrainOptions options;
+  options.config = config;
+  options.maps = std::move(set.maps);
+  options.maps_label = fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(o.maps).filename().string(), set.kind,
+                                   set.seed, options.maps.size());
+  options.run_dir = o.run_dir;
+  options.resume_from = o.resume;
+  options.stop_after_updates = o.stop_after_updates;
+  learner::train_local(options);
+  return 0;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, CommandTable& table) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* cmd = app.add_subcommand("train", "train a PPO motion planner (--local: in this process)");
+  cmd->add_flag("--local", o->local, "train in one process (every component but the transport)");
+  cmd->add_option("--maps", o->maps, "training map-set file");
+  cmd->add_option("--target", o->target, "target exposure in (0, 1] (overrides the config)");
+  cmd->add_option("--config", o->config_file, "YAML file of PPO config fields");
+  cmd->add_option("--run-dir", o->run_dir, "folder for metrics.jsonl and checkpoints/")->capture_default_str();
+  cmd->add_option("--resume", o->resume, "continue from this checkpoint (counters, optimiser and RNG state)");
+  cmd->add_option("--stop-after-updates", o->stop_after_updates, "stop after this many updates (time-boxed runs)");
+  cmd->add_flag("--help-config", o->help_config, "list every PPO config field with its default");
+  cmd->allow_extras();
+  table.add(cmd, [o, cmd] { return run_train(*cmd, *o); });
+}
+
+}  // namespace surveyor::tools
