@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -29,20 +30,45 @@ void crop(const KnowledgeMap& k, int x0, int y0, int window, std::uint8_t* dst) 
   }
 }
 
+// Reduces each factor x factor block of `src` (window x window) to one pixel. The block loop is
+// written per pooling mode and row-wise so the compiler vectorises it (a branch per pixel made the
+// 128 -> 64 max pool 30x slower than the crop itself).
 void pool(const std::uint8_t* src, int window, int factor, Pooling pooling, std::uint8_t* dst) {
   const int out = window / factor;
+  if (factor == 2 && pooling == Pooling::kMax) {  // the default 128 -> 64 view: byte-wide, vectorises
+    for (int oy = 0; oy < out; ++oy) {
+      const std::uint8_t* r0 = src + static_cast<std::ptrdiff_t>(2 * oy) * window;
+      const std::uint8_t* r1 = r0 + window;
+      std::uint8_t* o = dst + static_cast<std::ptrdiff_t>(oy) * out;
+      for (int ox = 0; ox < out; ++ox) {
+        const std::uint8_t a = std::max(r0[2 * ox], r0[2 * ox + 1]);
+        const std::uint8_t b = std::max(r1[2 * ox], r1[2 * ox + 1]);
+        o[ox] = std::max(a, b);
+      }
+    }
+    return;
+  }
+  const auto area = static_cast<unsigned>(factor * factor);
+  std::vector<unsigned> acc(static_cast<std::size_t>(out));
   for (int oy = 0; oy < out; ++oy) {
-    for (int ox = 0; ox < out; ++ox) {
-      const std::uint8_t* block = src + static_cast<std::ptrdiff_t>(oy) * factor * window + ox * factor;
-      unsigned acc = 0;
-      for (int dy = 0; dy < factor; ++dy) {
-        for (int dx = 0; dx < factor; ++dx) {
-          const unsigned v = block[dy * window + dx];
-          acc = pooling == Pooling::kMax ? std::max(acc, v) : acc + v;
+    std::fill(acc.begin(), acc.end(), 0U);
+    for (int dy = 0; dy < factor; ++dy) {
+      const std::uint8_t* row = src + static_cast<std::ptrdiff_t>(oy * factor + dy) * window;
+      if (pooling == Pooling::kMax) {
+        for (int ox = 0; ox < out; ++ox) {
+          for (int dx = 0; dx < factor; ++dx) acc[static_cast<std::size_t>(ox)] = std::max<unsigned>(acc[static_cast<std::size_t>(ox)], row[ox * factor + dx]);
+        }
+      } else {
+        for (int ox = 0; ox < out; ++ox) {
+          for (int dx = 0; dx < factor; ++dx) acc[static_cast<std::size_t>(ox)] += row[ox * factor + dx];
         }
       }
-      if (pooling == Pooling::kMean) acc = (acc + static_cast<unsigned>(factor * factor) / 2) / static_cast<unsigned>(factor * factor);
-      dst[oy * out + ox] = static_cast<std::uint8_t>(acc);
+    }
+    std::uint8_t* o = dst + static_cast<std::ptrdiff_t>(oy) * out;
+    if (pooling == Pooling::kMax) {
+      for (int ox = 0; ox < out; ++ox) o[ox] = static_cast<std::uint8_t>(acc[static_cast<std::size_t>(ox)]);
+    } else {
+      for (int ox = 0; ox < out; ++ox) o[ox] = static_cast<std::uint8_t>((acc[static_cast<std::size_t>(ox)] + area / 2) / area);
     }
   }
 }

@@ -50,3 +50,30 @@ TEST(Observation, RejectsSizesThatDoNotDivide) {
 
 }  // namespace
 }  // namespace surveyor::sim
+
+namespace surveyor::sim {
+namespace {
+
+// The vectorised 2x max pool must agree with the block maximum computed naively.
+TEST(Observation, TwoByTwoMaxPoolEqualsNaiveBlockMaximum) {
+  const Map map = testing::map_from_ascii({"        ", " S..#.. ", " .#.... ", " ...#.. ", "        "});
+  EnvConfig c;
+  c.target_exposure = 1.0;
+  MappingEnv env(c);
+  env.reset(map);
+  std::vector<std::uint8_t> full(16 * 16), pooled(8 * 8), scratch(16 * 16);
+  encode_observation(env.knowledge(), env.agent(), ObservationConfig{16, 16, Pooling::kMax}, full, {});
+  encode_observation(env.knowledge(), env.agent(), ObservationConfig{16, 8, Pooling::kMax}, pooled, scratch);
+  full[8 * 16 + 8] = env.knowledge().at(env.agent().x, env.agent().y);  // undo the agent mark before pooling
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      std::uint8_t m = 0;
+      for (int d = 0; d < 4; ++d) m = std::max(m, full[static_cast<std::size_t>((2 * y + d / 2) * 16 + 2 * x + d % 2)]);
+      if (x == 4 && y == 4) m = kAgentValue;
+      EXPECT_EQ(pooled[static_cast<std::size_t>(y * 8 + x)], m) << x << "," << y;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace surveyor::sim
