@@ -12,8 +12,18 @@ add_library(surveyor_nn STATIC
   layers/linear.cpp
   layers/activations.cpp
   layers/flatten.cpp
-  layers/merge.cpp)
+  layers/merge.cpp
+  init/init.cpp
+  losses/categorical.cpp
+  losses/ppo_loss.cpp
+  losses/bce.cpp
+  optim/adam.cpp
+  optim/grad_clip.cpp
+  io/safetensors.cpp
+  io/checkpoint.cpp)
 surveyor_target_defaults(surveyor_nn)
-target_link_libraries(surveyor_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-                                  PRIVATE surveyor_util)
+# errno is never read here; without it GCC vectorises sqrt (Adam) with the exact vsqrtps.
+target_compile_options(surveyor_nn PRIVATE -fno-math-errno)
+target_link_libraries(surveyor_nn PUBLIC nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+                                  PRIVATE Eigen3::Eigen surveyor_util)
 target_link_libraries(surveyor_common INTERFACE surveyor_nn)

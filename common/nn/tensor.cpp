@@ -21,12 +21,4 @@ void Tensor::resize(int batch, Shape shape) {
 
 void Tensor::set_zero() { std::fill_n(data_.data(), size(), 0.0f); }
 
-MatrixMap Tensor::matrix() {
-  return {data_.data(), static_cast<Eigen::Index>(batch_), static_cast<Eigen::Index>(shape_.size())};
-}
-
-ConstMatrixMap Tensor::matrix() const {
-  return {data_.data(), static_cast<Eigen::Index>(batch_), static_cast<Eigen::Index>(shape_.size())};
-}
-
 }  // namespace surveyor::nn

@@ -4,20 +4,31 @@
 // pointers into the input instead of an im2col copy, and a conv output [positions][channels] is already
 // the next layer's input. A feature vector is a 1 x 1 x features image.
 #include <cstddef>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace surveyor::nn {
 
-// 64-byte aligned storage, so that AVX-512 loads of a row start on a cache line.
-using AlignedFloats = std::vector<float, Eigen::aligned_allocator<float>>;
+// int -> size_t for index arithmetic on sizes and indices that are never negative.
+[[nodiscard]] constexpr std::size_t to_size(int v) { return static_cast<std::size_t>(v); }
 
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using MatrixMap = Eigen::Map<RowMatrix, Eigen::Aligned64>;
-using ConstMatrixMap = Eigen::Map<const RowMatrix, Eigen::Aligned64>;
+// 64-byte aligned allocation, so that AVX-512 loads of a row start on a cache line.
+template <class T>
+struct CacheAlignedAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheAlignedAllocator() = default;
+  template <class U>
+  explicit CacheAlignedAllocator(const CacheAlignedAllocator<U>& /*other*/) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t /*n*/) { ::operator delete(p, kAlignment); }
+  template <class U>
+  bool operator==(const CacheAlignedAllocator<U>& /*other*/) const { return true; }
+};
+
+using AlignedFloats = std::vector<float, CacheAlignedAllocator<float>>;
 
 // The shape of one sample: height x width x channels.
 struct Shape {
@@ -56,10 +67,6 @@ class Tensor {
   [[nodiscard]] std::span<const float> values() const { return {data_.data(), size()}; }
   [[nodiscard]] float& at(int n, int y, int x, int ch) { return data_[index(n, y, x, ch)]; }
   [[nodiscard]] float at(int n, int y, int x, int ch) const { return data_[index(n, y, x, ch)]; }
-
-  // The tensor as a [batch][sample_size] row-major matrix.
-  [[nodiscard]] MatrixMap matrix();
-  [[nodiscard]] ConstMatrixMap matrix() const;
 
  private:
   [[nodiscard]] std::size_t index(int n, int y, int x, int ch) const {

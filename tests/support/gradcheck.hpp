@@ -135,5 +135,12 @@ inline void fill_uniform(nn::Tensor& t, nn::Rng& rng, float lo = -1.0f, float hi
 inline void fill_uniform(std::span<float> values, nn::Rng& rng, float lo = -1.0f, float hi = 1.0f) {
   for (float& v : values) v = lo + (hi - lo) * static_cast<float>(rng.uniform());
 }
+// Fills every parameter tensor (or, with `grads`, its gradient), leaving the alignment padding zero.
+inline void fill_parameters(nn::ParameterStore& store, nn::Rng& rng, float lo = -1.0f, float hi = 1.0f,
+                            bool grads = false) {
+  for (std::size_t i = 0; i < store.layout().size(); ++i) {
+    fill_uniform(grads ? store.grad(static_cast<int>(i)) : store.value(static_cast<int>(i)), rng, lo, hi);
+  }
+}
 
 }  // namespace surveyor::testing

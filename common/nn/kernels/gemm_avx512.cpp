@@ -22,6 +22,7 @@
 namespace surveyor::nn::kernels {
 namespace {
 
+constexpr std::size_t to_size(int v) { return static_cast<std::size_t>(v); }
 constexpr int kLanes = 16;
 // k values per pass over C: the B block (kBlockK x NV*16 floats) stays in L1 while MR-row tiles stream by.
 constexpr int kBlockK = 256;
@@ -61,18 +62,18 @@ struct RowsTileArgs {
 
 template <int MR, int NV>
 void rows_tile(const KRange& kr, const RowsTileArgs& p) {
-  __m512 acc[MR][NV];
+  __m512 acc[to_size(MR)][to_size(NV)];
 #pragma GCC unroll 12
   for (int i = 0; i < MR; ++i)
 #pragma GCC unroll 4
     for (int v = 0; v < NV; ++v) acc[i][v] = _mm512_setzero_ps();
   const float* bk = p.b + static_cast<std::ptrdiff_t>(kr.k_begin) * p.ldb;
   for (int s = 0; s < kr.s_count; ++s) {
-    const float* a[MR];
+    const float* a[to_size(MR)];
 #pragma GCC unroll 12
     for (int i = 0; i < MR; ++i) a[i] = p.a_rows[i] + (kr.s_begin + s) * p.seg_stride + kr.t_begin;
     for (int t = 0; t < kr.t_len; ++t, bk += p.ldb) {
-      __m512 bv[NV];
+      __m512 bv[to_size(NV)];
 #pragma GCC unroll 4
       for (int v = 0; v + 1 < NV; ++v) bv[v] = _mm512_loadu_ps(bk + v * kLanes);
       bv[NV - 1] = _mm512_maskz_loadu_ps(p.tail, bk + (NV - 1) * kLanes);
@@ -114,7 +115,7 @@ struct AtBTileArgs {
 
 template <int MR, int NV>
 void at_b_tile(const AtBTileArgs& p) {
-  __m512 acc[MR][NV];
+  __m512 acc[to_size(MR)][to_size(NV)];
 #pragma GCC unroll 12
   for (int i = 0; i < MR; ++i)
 #pragma GCC unroll 4
@@ -122,7 +123,7 @@ void at_b_tile(const AtBTileArgs& p) {
   for (int r = 0; r < p.k; ++r) {
     const float* pa = p.a_rows[r] + p.a_offset;
     const float* pb = p.b_rows[r] + p.b_offset;
-    __m512 bv[NV];
+    __m512 bv[to_size(NV)];
 #pragma GCC unroll 4
     for (int v = 0; v + 1 < NV; ++v) bv[v] = _mm512_loadu_ps(pb + v * kLanes);
     bv[NV - 1] = _mm512_maskz_loadu_ps(p.tail, pb + (NV - 1) * kLanes);

@@ -159,7 +159,7 @@ void Conv2d::weight_grads(const Geometry& g, const Tensor& /*grad_output*/, Thre
     for (int ky = 0; ky < options_.kernel; ++ky) {
       // dL/dw[k][o] = sum_p patch[p][k] * dL/dz[p][o], for the k of kernel row ky
       kernels::gemm_at_b(run, cout, len, {patch_rows_.data() + begin, ky * row_stride}, {grad_rows_.data() + begin, 0},
-                         part + static_cast<std::size_t>(ky) * static_cast<std::size_t>(run) * cout, cout, false);
+                         part + to_size(ky) * to_size(run) * to_size(cout), cout, false);
     }
     // dL/db[o] = sum_p dL/dz[p][o]
     float* db = part + weight_size;
@@ -225,7 +225,7 @@ void Conv2d::input_grads(const Geometry& g, const Tensor& /*grad_output*/, const
     const std::size_t count = static_cast<std::size_t>(g.in_w) * static_cast<std::size_t>(cin);
     for (int n = n0; n < n1; ++n) {
       for (int y = 0; y < g.in_h; ++y) {
-        const float* from = padded_grad_.sample(n) + (static_cast<std::size_t>(y + pad) * g.src_w + pad) * cin;
+        const float* from = padded_grad_.sample(n) + (to_size(y + pad) * to_size(g.src_w) + to_size(pad)) * to_size(cin);
         float* to = grad_input.sample(n) + static_cast<std::size_t>(y) * count;
         if (target.accumulate) {
           for (std::size_t i = 0; i < count; ++i) to[i] += from[i];

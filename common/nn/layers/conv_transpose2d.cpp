@@ -130,8 +130,8 @@ void ConvTranspose2d::forward(std::span<const Tensor* const> inputs, Tensor& out
     // y[n][y][x][o] = act(canvas[n][y + pad][x + pad][o] + b[o])
     for (int n = n0; n < n1; ++n) {
       for (int y = 0; y < g.out_h; ++y) {
-        const float* from = canvas_.sample(n) + (static_cast<std::size_t>(y + pad) * g.canvas_w + pad) * cout;
-        float* to = output.sample(n) + static_cast<std::size_t>(y) * g.out_w * cout;
+        const float* from = canvas_.sample(n) + (to_size(y + pad) * to_size(g.canvas_w) + to_size(pad)) * to_size(cout);
+        float* to = output.sample(n) + to_size(y) * to_size(g.out_w) * to_size(cout);
         for (int x = 0; x < g.out_w; ++x, from += cout, to += cout) {
           for (int o = 0; o < cout; ++o) {
             const float v = from[o] + bias_.value[o];
@@ -162,9 +162,9 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
   pool.parallel_for(g.batch, [&](int n, int) {
     std::fill_n(canvas_.sample(n), canvas_.sample_size(), 0.0f);
     for (int y = 0; y < g.out_h; ++y) {
-      std::copy_n(grad_output.sample(n) + static_cast<std::size_t>(y) * g.out_w * cout,
-                  static_cast<std::size_t>(g.out_w) * cout,
-                  canvas_.sample(n) + (static_cast<std::size_t>(y + pad) * g.canvas_w + pad) * cout);
+      std::copy_n(grad_output.sample(n) + to_size(y) * to_size(g.out_w) * to_size(cout),
+                  to_size(g.out_w) * to_size(cout),
+                  canvas_.sample(n) + (to_size(y + pad) * to_size(g.canvas_w) + to_size(pad)) * to_size(cout));
     }
   });
   const std::ptrdiff_t row_stride = static_cast<std::ptrdiff_t>(g.canvas_w) * cout;
@@ -172,11 +172,11 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
   for (std::size_t p = 0; p < input_rows_.size(); ++p) input_rows_[p] = input.data() + p * static_cast<std::size_t>(cin);
 
   // dL/db[o] = sum over output pixels q of dL/dz[q][o]
-  const std::size_t out_pixels = static_cast<std::size_t>(g.batch) * g.out_h * g.out_w;
+  const std::size_t out_pixels = to_size(g.batch) * to_size(g.out_h) * to_size(g.out_w);
   const int bias_tasks = block_count(out_pixels, kBiasRows);
   const std::size_t weight_size = static_cast<std::size_t>(cin) * static_cast<std::size_t>(k_total);
   const int weight_tasks = block_count(input_rows_.size(), kGradRows);
-  partials_.resize(static_cast<std::size_t>(weight_tasks) * weight_size + static_cast<std::size_t>(bias_tasks) * cout);
+  partials_.resize(to_size(weight_tasks) * weight_size + to_size(bias_tasks) * to_size(cout));
   float* bias_parts = partials_.data() + static_cast<std::size_t>(weight_tasks) * weight_size;
   parallel_blocks(pool, out_pixels, kBiasRows, [&](std::size_t begin, std::size_t end, int) {
     float* db = bias_parts + begin / kBiasRows * static_cast<std::size_t>(cout);
@@ -193,7 +193,7 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
     float* part = partials_.data() + begin / kGradRows * weight_size;
     for (int ky = 0; ky < options_.kernel; ++ky) {
       kernels::gemm_at_b(cin, run, static_cast<int>(end - begin), {input_rows_.data() + begin, 0},
-                         {canvas_rows_.data() + begin, ky * row_stride}, part + static_cast<std::size_t>(ky) * run,
+                         {canvas_rows_.data() + begin, ky * row_stride}, part + to_size(ky) * to_size(run),
                          k_total, false);
     }
   });

@@ -85,7 +85,7 @@ void Linear::forward(std::span<const Tensor* const> inputs, Tensor& output, Thre
     kernels::Epilogue e = epilogue;
     e.bias = epilogue.bias + c0;
     kernels::gemm_rows(rows, cols, {input_rows_.data() + r0, in, 1, 0}, {weight_.value + c0, out},
-                       output.data() + static_cast<std::size_t>(r0) * out + c0, out, e);
+                       output.data() + to_size(r0) * to_size(out) + to_size(c0), out, e);
   });
 }
 
@@ -103,7 +103,7 @@ void Linear::backward(std::span<const Tensor* const> inputs, const Tensor& outpu
   // dL/dw[k][o] += sum_i x[i][k] * dL/dz[i][o]; the tiles split [in][out], each sums over the whole batch.
   parallel_tiles(pool, in, out, kRows, kColumns, [&](int r0, int rows, int c0, int cols) {
     kernels::gemm_at_b(rows, cols, batch, {input_rows_.data(), r0}, {grad_rows_.data(), c0},
-                       weight_.grad + static_cast<std::size_t>(r0) * out + c0, out, true);
+                       weight_.grad + to_size(r0) * to_size(out) + to_size(c0), out, true);
   });
   // dL/db[o] += sum_i dL/dz[i][o]
   parallel_blocks(pool, static_cast<std::size_t>(out), static_cast<std::size_t>(kColumns),
@@ -126,7 +126,7 @@ void Linear::backward(std::span<const Tensor* const> inputs, const Tensor& outpu
   parallel_tiles(pool, batch, in, kRows, kColumns * 2, [&](int r0, int rows, int c0, int cols) {
     // dL/dx[i][k] = sum_o dL/dz[i][o] * w[k][o]
     kernels::gemm_rows(rows, cols, {grad_rows_.data() + r0, out, 1, 0}, {weight_t_.data() + c0, in},
-                       grad_input.data() + static_cast<std::size_t>(r0) * in + c0, in, epilogue);
+                       grad_input.data() + to_size(r0) * to_size(in) + to_size(c0), in, epilogue);
   });
 }
 

@@ -68,7 +68,7 @@ void Concat::forward(std::span<const Tensor* const> inputs, Tensor& output, Thre
   output.resize(inputs[0]->batch(), out);
   const std::size_t ca = static_cast<std::size_t>(shapes[0].c);
   const std::size_t cb = static_cast<std::size_t>(shapes[1].c);
-  const std::size_t pixels = static_cast<std::size_t>(inputs[0]->batch()) * out.h * out.w;
+  const std::size_t pixels = to_size(inputs[0]->batch()) * to_size(out.h) * to_size(out.w);
   parallel_blocks(pool, pixels, 1024, [&](std::size_t begin, std::size_t end, int) {
     for (std::size_t p = begin; p < end; ++p) {
       std::copy_n(inputs[0]->data() + p * ca, ca, output.data() + p * (ca + cb));
@@ -81,7 +81,7 @@ void Concat::backward(std::span<const Tensor* const> inputs, const Tensor& /*out
                       std::span<const GradTarget> grad_inputs, ThreadPool& pool) {
   const std::size_t ca = static_cast<std::size_t>(inputs[0]->shape().c);
   const std::size_t cb = static_cast<std::size_t>(inputs[1]->shape().c);
-  const std::size_t pixels = static_cast<std::size_t>(inputs[0]->batch()) * inputs[0]->shape().h * inputs[0]->shape().w;
+  const std::size_t pixels = to_size(inputs[0]->batch()) * to_size(inputs[0]->shape().h) * to_size(inputs[0]->shape().w);
   for (std::size_t i = 0; i < grad_inputs.size() && i < 2; ++i) {
     const GradTarget& target = grad_inputs[i];
     if (target.tensor == nullptr) continue;

@@ -7,4 +7,11 @@ surveyor_add_test(test_nn
     activations_test.cpp
     graph_test.cpp
     gradcheck_test.cpp
-  LIBS surveyor_nn)
+    categorical_test.cpp
+    ppo_loss_test.cpp
+    bce_test.cpp
+    optim_test.cpp
+    init_test.cpp
+    safetensors_test.cpp
+    checkpoint_test.cpp
+  LIBS surveyor_nn surveyor_util)

@@ -33,16 +33,16 @@ TEST(Gemm, RowsMatchesPortableOnEdgeShapes) {
     const int k = c.seg_len * c.segments;
     const std::ptrdiff_t seg_stride = c.seg_len + 5;  // gaps between segments, as in a padded image row
     const std::ptrdiff_t row_stride = seg_stride * c.segments + 3;
-    const auto a_storage = random_values(static_cast<std::size_t>(row_stride) * c.m, rng);
+    const auto a_storage = random_values(static_cast<std::size_t>(row_stride * c.m), rng);
     std::vector<const float*> rows(static_cast<std::size_t>(c.m));
     for (int i = 0; i < c.m; ++i) rows[static_cast<std::size_t>(i)] = a_storage.data() + i * row_stride;
     const std::ptrdiff_t ldb = c.n + 2;
-    const auto b = random_values(static_cast<std::size_t>(ldb) * k, rng);
+    const auto b = random_values(static_cast<std::size_t>(ldb * k), rng);
     const auto bias = random_values(static_cast<std::size_t>(c.n), rng);
     const std::ptrdiff_t ldc = c.n + 1;
     for (int variant = 0; variant < 3; ++variant) {
       const Epilogue epilogue{variant >= 1 ? bias.data() : nullptr, variant == 1, variant == 2};
-      auto fast = random_values(static_cast<std::size_t>(ldc) * c.m, rng);
+      auto fast = random_values(static_cast<std::size_t>(ldc * c.m), rng);
       auto reference = fast;
       const SegmentedRows a{rows.data(), c.seg_len, c.segments, seg_stride};
       gemm_rows(c.m, c.n, a, {b.data(), ldb}, fast.data(), ldc, epilogue);
@@ -58,15 +58,15 @@ TEST(Gemm, AtBMatchesPortableOnEdgeShapes) {
   const int shapes[][3] = {{1, 1, 1}, {13, 17, 3}, {12, 32, 600}, {37, 45, 1100}, {100, 64, 7}, {8, 16, 2048}};
   for (const auto& s : shapes) {
     const int m = s[0], n = s[1], k = s[2];
-    const auto a_storage = random_values(static_cast<std::size_t>(m + 4) * k, rng);
-    const auto b_storage = random_values(static_cast<std::size_t>(n + 4) * k, rng);
+    const auto a_storage = random_values(static_cast<std::size_t>((m + 4) * k), rng);
+    const auto b_storage = random_values(static_cast<std::size_t>((n + 4) * k), rng);
     std::vector<const float*> a_rows(static_cast<std::size_t>(k)), b_rows(static_cast<std::size_t>(k));
     for (int r = 0; r < k; ++r) {
       a_rows[static_cast<std::size_t>(r)] = a_storage.data() + r * (m + 4);
       b_rows[static_cast<std::size_t>(r)] = b_storage.data() + r * (n + 4);
     }
     for (bool accumulate : {false, true}) {
-      auto fast = random_values(static_cast<std::size_t>(m) * n, rng);
+      auto fast = random_values(static_cast<std::size_t>(m * n), rng);
       auto reference = fast;
       gemm_at_b(m, n, k, {a_rows.data(), 2}, {b_rows.data(), 1}, fast.data(), n, accumulate);
       portable::gemm_at_b(m, n, k, {a_rows.data(), 2}, {b_rows.data(), 1}, reference.data(), n, accumulate);
@@ -88,7 +88,7 @@ TEST(Gemm, RowResultDoesNotDependOnWhichTileComputesIt) {
   gemm_rows(m, n, {rows.data(), k, 1, 0}, {b.data(), n}, all.data(), n, {});
   for (int i = 0; i < m; ++i) {
     gemm_rows(1, n, {rows.data() + i, k, 1, 0}, {b.data(), n}, one.data(), n, {});
-    for (int j = 0; j < n; ++j) ASSERT_EQ(one[static_cast<std::size_t>(j)], all[static_cast<std::size_t>(i) * n + j]);
+    for (int j = 0; j < n; ++j) ASSERT_EQ(one[static_cast<std::size_t>(j)], all[static_cast<std::size_t>(i * n + j)]);
   }
 }
 

@@ -20,7 +20,7 @@ TEST(Add, ForwardSumsAndRejectsShapeMismatch) {
   EXPECT_THROW(graph.add("bad", Add{}, {Graph::kInput, a}), std::invalid_argument);
   graph.finalize();
   Rng rng(1);
-  testing::fill_uniform(graph.parameters().values(), rng);
+  testing::fill_parameters(graph.parameters(), rng);
   Tensor x = random_tensor(2, {1, 1, 2}, 2);
   const Tensor& y = graph.forward(x);
   for (std::size_t i = 0; i < y.size(); ++i) {
@@ -34,7 +34,7 @@ TEST(Concat, StacksChannelsFirstInputFirst) {
   graph.add("cat", Concat{}, {Graph::kInput, c});
   graph.finalize();
   Rng rng(1);
-  testing::fill_uniform(graph.parameters().values(), rng);
+  testing::fill_parameters(graph.parameters(), rng);
   Tensor x = random_tensor(1, {2, 2, 1}, 3);
   const Tensor& y = graph.forward(x);
   ASSERT_EQ(y.shape(), (Shape{2, 2, 3}));
@@ -58,7 +58,7 @@ TEST(Graph, SkipConnectionsGradientsMatchFiniteDifferences) {
   graph.add("conv3", Conv2d({.in_channels = 5, .out_channels = 2, .kernel = 3, .stride = 2}), {cat});
   graph.finalize();
   Rng rng(4);
-  testing::fill_uniform(graph.parameters().values(), rng, -0.5f, 0.5f);
+  testing::fill_parameters(graph.parameters(), rng, -0.5f, 0.5f);
   Tensor x = random_tensor(2, {5, 5, 2}, 5);
   const auto result = testing::check_graph(graph, x);
   EXPECT_TRUE(result.ok()) << result.describe();

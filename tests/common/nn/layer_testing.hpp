@@ -14,7 +14,7 @@ std::unique_ptr<Graph> single_layer(Shape input, L layer, std::uint64_t seed = 1
   graph->add("layer", std::move(layer), {Graph::kInput});
   graph->finalize();
   Rng rng(seed);
-  testing::fill_uniform(graph->parameters().values(), rng, -0.5f, 0.5f);
+  testing::fill_parameters(graph->parameters(), rng, -0.5f, 0.5f);
   return graph;
 }
 
