@@ -5,8 +5,8 @@
 // gradient is ~0 from failing on rounding noise: below it the comparison is effectively absolute.
 //
 // Tolerance (kGradTolerance = 1e-2): the layers compute in float32 while the loss is summed in double.
-// With eps = 5e-3 on O(1) values the float rounding of the forward pass moves the difference quotient by
-// up to ~2e-4, a few 1e-3 of the floor (5e-2). A ReLU kink within eps of an entry makes the quotient
+// With eps = 1e-3 on O(1) values the float rounding of the forward pass moves the difference quotient by
+// up to ~3e-4, well under 1% of the floor (5e-2). A ReLU kink within eps of an entry makes the quotient
 // meaningless (it averages two slopes); such an entry shows as one-sided slopes that differ by at least the
 // error, is counted as `nonsmooth` and left out. In a ReLU network every weight feeds dozens of units, so a
 // few percent of entries sit near some kink; checks allow up to 20% and every other entry must pass.
@@ -28,7 +28,7 @@ namespace surveyor::testing {
 inline constexpr double kGradTolerance = 1e-2;
 
 struct GradCheckOptions {
-  double eps = 5e-3;        // nudge
+  double eps = 1e-3;        // nudge
   double floor = 5e-2;      // denominators never go below this
   std::size_t max_entries = 400;  // check at most this many entries per tensor (evenly spaced)
 };

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace surveyor::nn {
 namespace {
@@ -32,6 +33,8 @@ SafetensorsWriter make_writer(const ParameterStore& parameters, const Adam* adam
                                               parameters.flat_size()));
     }
     writer.set_metadata("optim.step", std::to_string(adam->steps()));
+    const AdamConfig& c = adam->config();
+    writer.set_metadata("optim.config", nlohmann::json{{"lr", c.lr}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}}.dump());
     for (const auto& p : layout) writer.add_f32(std::string(kMomentM) + p.name, shape_of(p), adam->m().subspan(p.offset, p.size));
     for (const auto& p : layout) writer.add_f32(std::string(kMomentV) + p.name, shape_of(p), adam->v().subspan(p.offset, p.size));
   }
@@ -102,5 +105,21 @@ LoadedCheckpoint load_checkpoint(const std::filesystem::path& path, ParameterSto
 }
 
 Metadata read_checkpoint_metadata(const std::filesystem::path& path) { return SafetensorsReader::from_file(path).metadata(); }
+
+AdamConfig adam_config_from(const Metadata& metadata, const AdamConfig& fallback) {
+  const auto it = metadata.find("optim.config");
+  if (it == metadata.end()) return fallback;
+  const auto j = nlohmann::json::parse(it->second, nullptr, false);
+  AdamConfig c = fallback;
+  if (!j.is_object()) return c;
+  auto get = [&](const char* key, float& out) {
+    if (j.contains(key) && j.at(key).is_number()) out = j.at(key).get<float>();
+  };
+  get("lr", c.lr);
+  get("beta1", c.beta1);
+  get("beta2", c.beta2);
+  get("eps", c.eps);
+  return c;
+}
 
 }  // namespace surveyor::nn

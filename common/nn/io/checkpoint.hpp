@@ -3,8 +3,9 @@
 //   tensors   "<parameter>"            e.g. "conv1.weight", float32, the parameter's shape
 //             "optim.m.<parameter>"    Adam's first moment (same shape), when an optimiser is saved
 //             "optim.v.<parameter>"    Adam's second moment
-//   metadata  "surveyor.format_version" = "1", "optim.step" (Adam's t) when saved, and every entry the
-//             caller passes (model kind, architecture JSON, counters, configs, ...).
+//   metadata  "surveyor.format_version" = "1"; with an optimiser "optim.step" (Adam's t) and "optim.config"
+//             ({"lr", "beta1", "beta2", "eps"} as JSON); and every entry the caller passes (model kind,
+//             architecture JSON, counters, configs, ...).
 // Loading is all-or-nothing: every parameter must be present as F32 with its exact shape and no unknown
 // tensor may appear; otherwise nothing is changed and the error names the file, the tensor and the problem.
 #include <filesystem>
@@ -35,5 +36,8 @@ LoadedCheckpoint load_checkpoint(const std::filesystem::path& path, ParameterSto
 
 // The metadata alone, for building the right model before loading it. Validates the whole file.
 [[nodiscard]] Metadata read_checkpoint_metadata(const std::filesystem::path& path);
+
+// The Adam configuration a checkpoint recorded ("optim.config"), or `fallback` if it has none.
+[[nodiscard]] AdamConfig adam_config_from(const Metadata& metadata, const AdamConfig& fallback = {});
 
 }  // namespace surveyor::nn

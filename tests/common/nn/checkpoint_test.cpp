@@ -69,7 +69,7 @@ TEST_F(CheckpointTest, SaveThenLoadIsBitExactIncludingAdamState) {
   save_checkpoint(path, a->parameters(), &adam, {{"model.kind", "test"}, {"counters.updates", "3"}});
 
   auto b = model(5, 99);
-  Adam restored(b->parameters());
+  Adam restored(b->parameters(), adam_config_from(read_checkpoint_metadata(path)));
   const auto loaded = load_checkpoint(path, b->parameters(), &restored);
   EXPECT_TRUE(loaded.has_optimizer);
   EXPECT_EQ(loaded.metadata.at("model.kind"), "test");
