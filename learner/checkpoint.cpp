@@ -1,182 +1,119 @@
 #include "learner/checkpoint.hpp"
 
-#include <cstring>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "common/util/atomic_file.hpp"
-#include "learner/actor_critic.hpp"
+#include "common/models/model_io.hpp"
 
 namespace surveyor::learner {
 namespace {
 
-constexpr const char* kModelKind = "surveyor.actor_critic.nature_cnn";
-constexpr std::uint64_t kMaxHeader = 16 * 1024 * 1024;
+nlohmann::json rng_json(const nn::Rng::State& s) { return nlohmann::json::array({s[0], s[1], s[2], s[3]}); }
 
-struct TensorRecord {
-  std::string name;
-  std::vector<int> shape;
-  const float* data;
-  std::size_t count;
-};
-
-std::string rng_text(const nn::Rng::State& s) { return fmt::format("{} {} {} {}", s[0], s[1], s[2], s[3]); }
-
-nn::Rng::State rng_from_text(const std::string& text, const std::string& where) {
+nn::Rng::State rng_from_json(const nlohmann::json& j) {
   nn::Rng::State s{};
-  std::istringstream in(text);
-  for (auto& w : s) {
-    if (!(in >> w)) throw std::runtime_error(fmt::format("{}: malformed RNG state '{}'", where, text));
+  if (!j.is_array() || j.size() != s.size()) throw std::invalid_argument("an RNG state must be 4 unsigned integers");
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = j.at(i).get<std::uint64_t>();
+  return s;
+}
+
+nlohmann::json envs_json(const rl::VecEnvSnapshot& s) {
+  nlohmann::json envs = nlohmann::json::array();
+  for (const auto& e : s.envs) {
+    std::string actions(e.actions.size(), '0');
+    for (std::size_t t = 0; t < e.actions.size(); ++t) actions[t] = static_cast<char>('0' + e.actions[t]);
+    envs.push_back({{"map", e.map_index}, {"start", e.start_cell}, {"actions", actions}});
+  }
+  return {{"rng", s.rng_state}, {"episodes", envs}};
+}
+
+rl::VecEnvSnapshot envs_from_json(const nlohmann::json& j) {
+  rl::VecEnvSnapshot s;
+  s.rng_state = j.at("rng").get<std::uint64_t>();
+  for (const auto& e : j.at("episodes")) {
+    rl::EnvSnapshot env{e.at("map").get<int>(), e.at("start").get<int>(), {}};
+    for (const char a : e.at("actions").get<std::string>()) {
+      if (a < '0' || a > '7') throw std::invalid_argument(fmt::format("envs: action '{}' is not 0..7", a));
+      env.actions.push_back(static_cast<std::uint8_t>(a - '0'));
+    }
+    s.envs.push_back(std::move(env));
   }
   return s;
 }
 
-// The safetensors layout: u64 LE header length, JSON header, then the raw little-endian tensors.
-std::string encode(const std::vector<TensorRecord>& tensors, const nlohmann::json& metadata) {
-  nlohmann::json header = nlohmann::json::object();
-  std::size_t offset = 0;
-  for (const auto& t : tensors) {
-    const std::size_t bytes = t.count * sizeof(float);
-    header[t.name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + bytes}}};
-    offset += bytes;
-  }
-  nlohmann::json meta = nlohmann::json::object();
-  for (const auto& [k, v] : metadata.items()) meta[k] = v.is_string() ? v.get<std::string>() : v.dump();
-  header["__metadata__"] = meta;
-  std::string h = header.dump();
-  while ((8 + h.size()) % 8 != 0) h.push_back(' ');  // keep the data 8-byte aligned, as safetensors does
-  std::string out(8, '\0');
-  const std::uint64_t n = h.size();
-  for (int i = 0; i < 8; ++i) out[static_cast<std::size_t>(i)] = static_cast<char>((n >> (8 * i)) & 0xFF);
-  out += h;
-  for (const auto& t : tensors) out.append(reinterpret_cast<const char*>(t.data), t.count * sizeof(float));
-  return out;
+const std::string& field(const nn::Metadata& m, const std::string& key, const std::filesystem::path& path) {
+  const auto it = m.find(key);
+  if (it == m.end()) throw std::runtime_error(fmt::format("{}: metadata field '{}' is missing", path.string(), key));
+  return it->second;
 }
 
-struct Decoded {
-  nlohmann::json header;
-  std::string file;
-  std::size_t data_start = 0;
-};
-
-Decoded decode(const std::filesystem::path& path) {
-  Decoded d;
-  d.file = read_file(path);
-  const std::string where = path.string();
-  if (d.file.size() < 8) throw std::runtime_error(fmt::format("{}: truncated checkpoint ({} bytes)", where, d.file.size()));
-  std::uint64_t n = 0;
-  for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(d.file[static_cast<std::size_t>(i)])) << (8 * i);
-  if (n > kMaxHeader || 8 + n > d.file.size()) {
-    throw std::runtime_error(fmt::format("{}: header length {} exceeds the file ({} bytes)", where, n, d.file.size()));
-  }
-  try {
-    d.header = nlohmann::json::parse(d.file.substr(8, n));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: header is not valid JSON: {}", where, e.what()));
-  }
-  if (!d.header.is_object()) throw std::runtime_error(fmt::format("{}: header is not a JSON object", where));
-  d.data_start = 8 + n;
-  return d;
-}
-
-// Copies tensor `name` into `out`, checking dtype, shape and offsets.
-void read_tensor(const Decoded& d, const std::string& where, const std::string& name, const std::vector<int>& shape,
-                 std::span<float> out) {
-  if (!d.header.contains(name)) throw std::runtime_error(fmt::format("{}: tensor '{}' is missing", where, name));
-  const auto& t = d.header.at(name);
-  if (!t.is_object() || t.value("dtype", "") != "F32") throw std::runtime_error(fmt::format("{}: tensor '{}' is not F32", where, name));
-  if (!t.contains("shape") || t.at("shape") != nlohmann::json(shape)) {
-    throw std::runtime_error(fmt::format("{}: tensor '{}' has shape {}, expected {}", where, name,
-                                         t.contains("shape") ? t.at("shape").dump() : "none", nlohmann::json(shape).dump()));
-  }
-  const auto& off = t.at("data_offsets");
-  if (!off.is_array() || off.size() != 2 || !off[0].is_number_unsigned() || !off[1].is_number_unsigned()) {
-    throw std::runtime_error(fmt::format("{}: tensor '{}' has malformed data_offsets", where, name));
-  }
-  const auto b = off[0].get<std::uint64_t>();
-  const auto e = off[1].get<std::uint64_t>();
-  if (e < b || e - b != out.size() * sizeof(float) || d.data_start + e > d.file.size()) {
-    throw std::runtime_error(fmt::format("{}: tensor '{}' data [{}, {}) does not fit {} floats in the file", where, name, b, e, out.size()));
-  }
-  std::memcpy(out.data(), d.file.data() + d.data_start + b, out.size() * sizeof(float));
-}
-
-std::string meta(const Decoded& d, const std::string& where, const char* key) {
-  const auto& m = d.header.contains("__metadata__") ? d.header.at("__metadata__") : nlohmann::json();
-  if (!m.is_object() || !m.contains(key) || !m.at(key).is_string()) {
-    throw std::runtime_error(fmt::format("{}: metadata field '{}' is missing", where, key));
-  }
-  return m.at(key).get<std::string>();
+models::ActorCriticConfig network_config(const PpoConfig& config) {
+  models::ActorCriticConfig c;
+  c.height = c.width = config.obs_output;
+  c.input_scale = config.obs_scale;
+  return c;
 }
 
 }  // namespace
 
-void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy& policy, const Adam* adam,
+std::unique_ptr<rl::Policy> make_policy(const PpoConfig& config, int threads) {
+  auto model = std::make_unique<models::ActorCritic>(network_config(config), threads);
+  model->initialize(config.seed);
+  return std::make_unique<rl::Policy>(std::move(model), vec_env_config(config, 1, 0).observation);
+}
+
+void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy& policy, const nn::Adam* adam,
                             const PolicyCheckpoint& info) {
-  const nn::ParameterStore& p = policy.graph().parameters();
-  std::vector<TensorRecord> tensors;
-  for (const auto& t : p.layout()) tensors.push_back({t.name, t.shape, p.values().data() + t.offset, t.size});
-  if (adam != nullptr) {
-    tensors.push_back({"optim.m", {static_cast<int>(adam->m().size())}, adam->m().data(), adam->m().size()});
-    tensors.push_back({"optim.v", {static_cast<int>(adam->v().size())}, adam->v().data(), adam->v().size()});
-  }
   PpoConfig config = info.config;
-  const nlohmann::json metadata{
-      {"model_kind", kModelKind},
-      {"format_version", "1"},
-      {"architecture", policy.graph().architecture().dump()},
-      {"ppo_config", ppo_config_table(config).to_json().dump()},
-      {"maps", info.maps_label},
-      {"updates", std::to_string(info.counters.updates)},
-      {"env_steps", std::to_string(info.counters.env_steps)},
-      {"policy_version", std::to_string(info.counters.policy_version)},
-      {"sampling_rng", rng_text(info.counters.sampling_rng)},
-      {"shuffle_rng", rng_text(info.counters.shuffle_rng)},
-      {"env_rng", std::to_string(info.counters.env_rng)},
-      {"optim_steps", std::to_string(adam != nullptr ? adam->steps() : 0)},
-      {"extra", info.extra.is_null() ? "{}" : info.extra.dump()}};
-  write_file_atomically(path, encode(tensors, metadata));
+  const TrainingCounters& c = info.counters;
+  const nlohmann::json counters{{"updates", c.updates},
+                                {"env_steps", c.env_steps},
+                                {"policy_version", c.policy_version},
+                                {"sampling_rng", rng_json(c.sampling_rng)},
+                                {"shuffle_rng", rng_json(c.shuffle_rng)},
+                                {"chunk_sequence", c.chunk_sequence},
+                                {"envs", envs_json(c.envs)}};
+  const nn::Metadata extra{{"ppo.config", ppo_config_table(config).to_json().dump()},
+                           {"ppo.counters", counters.dump()},
+                           {"ppo.maps", info.maps_label},
+                           {"ppo.extra", info.extra.is_null() ? "{}" : info.extra.dump()}};
+  models::save_model(path, policy.model(), adam, extra);
 }
 
 LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threads) {
-  const std::string where = path.string();
-  const Decoded d = decode(path);
-  if (meta(d, where, "model_kind") != kModelKind) {
-    throw std::runtime_error(fmt::format("{}: model_kind '{}' is not a Surveyor PPO policy", where, meta(d, where, "model_kind")));
-  }
+  models::LoadedModel<models::ActorCritic> loaded = models::load_actor_critic(path, threads);
   LoadedPolicy out;
+  const nn::Metadata& m = loaded.metadata;
   try {
     ConfigTable table = ppo_config_table(out.info.config);
-    table.load_json(nlohmann::json::parse(meta(d, where, "ppo_config")), where + ": ppo_config");
-    out.info.counters.updates = std::stoll(meta(d, where, "updates"));
-    out.info.counters.env_steps = std::stoll(meta(d, where, "env_steps"));
-    out.info.counters.policy_version = std::stoull(meta(d, where, "policy_version"));
-    out.info.counters.env_rng = std::stoull(meta(d, where, "env_rng"));
-    out.info.extra = nlohmann::json::parse(meta(d, where, "extra"));
-  } catch (const std::logic_error& e) {  // stoll / json parse failures
-    throw std::runtime_error(fmt::format("{}: malformed metadata: {}", where, e.what()));
+    table.load_json(nlohmann::json::parse(field(m, "ppo.config", path)), path.string() + ": ppo.config");
+    validate(out.info.config);
+    const nlohmann::json c = nlohmann::json::parse(field(m, "ppo.counters", path));
+    out.info.counters.updates = c.at("updates").get<std::int64_t>();
+    out.info.counters.env_steps = c.at("env_steps").get<std::int64_t>();
+    out.info.counters.policy_version = c.at("policy_version").get<std::uint64_t>();
+    out.info.counters.sampling_rng = rng_from_json(c.at("sampling_rng"));
+    out.info.counters.shuffle_rng = rng_from_json(c.at("shuffle_rng"));
+    out.info.counters.chunk_sequence = c.at("chunk_sequence").get<std::uint64_t>();
+    out.info.counters.envs = envs_from_json(c.at("envs"));
+    out.info.maps_label = field(m, "ppo.maps", path);
+    out.info.extra = nlohmann::json::parse(field(m, "ppo.extra", path));
+  } catch (const std::runtime_error&) {
+    throw;
+  } catch (const std::exception& e) {  // JSON parse / type errors, out-of-range config values
+    throw std::runtime_error(fmt::format("{}: malformed PPO metadata: {}", path.string(), e.what()));
   }
-  out.info.counters.sampling_rng = rng_from_text(meta(d, where, "sampling_rng"), where);
-  out.info.counters.shuffle_rng = rng_from_text(meta(d, where, "shuffle_rng"), where);
-  out.info.maps_label = meta(d, where, "maps");
-  validate(out.info.config);
-  const rl::VecEnvConfig env = vec_env_config(out.info.config, 1, 0);
-  auto graph = make_actor_critic(env.observation.output, threads, 0);
-  nn::ParameterStore& p = graph->parameters();
-  for (const auto& t : p.layout()) read_tensor(d, where, t.name, t.shape, p.values().subspan(t.offset, t.size));
-  out.has_optimizer = d.header.contains("optim.m");
-  out.policy = std::make_unique<rl::Policy>(std::move(graph), env.observation, out.info.config.obs_scale);
+  const models::ActorCriticConfig expected = network_config(out.info.config);
+  const models::ActorCriticConfig& actual = loaded.model->config();
+  if (actual.height != expected.height || actual.width != expected.width || actual.input_scale != expected.input_scale) {
+    throw std::runtime_error(fmt::format("{}: the network ({}x{}, input scale {}) does not match ppo.config ({}x{}, {})",
+                                         path.string(), actual.height, actual.width, actual.input_scale, expected.height,
+                                         expected.width, expected.input_scale));
+  }
+  out.policy = std::make_unique<rl::Policy>(std::move(loaded.model), vec_env_config(out.info.config, 1, 0).observation);
+  out.optimizer = std::move(loaded.optimizer);
   return out;
-}
-
-void load_optimizer_state(const std::filesystem::path& path, Adam& adam) {
-  const std::string where = path.string();
-  const Decoded d = decode(path);
-  read_tensor(d, where, "optim.m", {static_cast<int>(adam.m().size())}, adam.m());
-  read_tensor(d, where, "optim.v", {static_cast<int>(adam.v().size())}, adam.v());
-  adam.set_steps(std::stoll(meta(d, where, "optim_steps")));
 }
 
 }  // namespace surveyor::learner

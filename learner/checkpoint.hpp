@@ -1,15 +1,21 @@
 #pragma once
-// PPO checkpoints: one safetensors file holding the network (its own tensor names), the Adam state
-// ("optim.m", "optim.v"), and in `__metadata__` everything needed to use or resume it: the model kind,
-// the architecture, the observation settings, the full PPO config, the counters and the RNG states.
+// PPO checkpoints: the actor-critic and its Adam state in one safetensors file (common/models/model_io.hpp),
+// with metadata that makes it self-contained for use and for resuming:
+//   "ppo.config"    the full PPO config as JSON (observation settings included, so eval needs no flag)
+//   "ppo.counters"  updates, env steps, policy version, the RNG streams (sampling, shuffling, envs) and the
+//                   running episodes (map, start, actions so far: replayed on resume, so resuming continues
+//                   exactly as the uninterrupted run would)
+//   "ppo.maps"      what the policy was trained on;  "ppo.extra"  evaluation results, notes (JSON)
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "common/nn/optim/adam.hpp"
 #include "common/rl/policy.hpp"
-#include "learner/adam.hpp"
+#include "common/rl/vec_env.hpp"
 #include "learner/ppo_config.hpp"
 
 namespace surveyor::learner {
@@ -18,9 +24,10 @@ struct TrainingCounters {
   std::int64_t updates = 0;
   std::int64_t env_steps = 0;
   std::uint64_t policy_version = 0;
-  nn::Rng::State sampling_rng{};   // the rollout worker's action sampling stream
-  nn::Rng::State shuffle_rng{};    // the learner's minibatch shuffling stream
-  std::uint64_t env_rng = 0;       // the vector env's map / start stream
+  nn::Rng::State sampling_rng{};  // the rollout worker's action sampling stream
+  nn::Rng::State shuffle_rng{};   // the learner's minibatch shuffling stream
+  std::uint64_t chunk_sequence = 0;  // the rollout worker's next chunk number
+  rl::VecEnvSnapshot envs;        // the vector env's map / start stream and every running episode
 };
 
 struct PolicyCheckpoint {
@@ -30,19 +37,20 @@ struct PolicyCheckpoint {
   nlohmann::json extra;  // evaluation results, notes
 };
 
+// The fresh policy a PPO config describes: the actor-critic for its observation, initialised from its seed.
+[[nodiscard]] std::unique_ptr<rl::Policy> make_policy(const PpoConfig& config, int threads);
+
 // Writes atomically. `adam` may be null (an export without optimiser state).
-void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy& policy, const Adam* adam,
+void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy& policy, const nn::Adam* adam,
                             const PolicyCheckpoint& info);
 
-// Reads the metadata and builds the policy it describes with the stored weights. Throws
-// std::runtime_error naming the file and the tensor / field that is missing or malformed.
 struct LoadedPolicy {
   std::unique_ptr<rl::Policy> policy;
+  std::unique_ptr<nn::Adam> optimizer;  // null if the file has no optimiser state
   PolicyCheckpoint info;
-  bool has_optimizer = false;
 };
+// Rebuilds the policy the file describes with its weights (and Adam state). Throws std::runtime_error
+// naming the file and the tensor / field that is missing or malformed.
 [[nodiscard]] LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threads);
-// Restores the Adam state stored in `path` into `adam` (sizes must match).
-void load_optimizer_state(const std::filesystem::path& path, Adam& adam);
 
 }  // namespace surveyor::learner

@@ -1,5 +1,6 @@
 #include "learner/local_trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -10,7 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "common/rl/rollout_worker.hpp"
-#include "learner/actor_critic.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/metrics_log.hpp"
 #include "learner/ppo_learner.hpp"
@@ -26,25 +26,33 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
 
   // The policy and its counters, fresh or from the checkpoint.
   std::unique_ptr<rl::Policy> policy;
+  std::unique_ptr<nn::Adam> saved_optimizer;
   TrainingCounters counters;
   if (!options.resume_from.empty()) {
     LoadedPolicy loaded = load_policy_checkpoint(options.resume_from, config.threads);
+    if (!loaded.optimizer) {
+      throw std::runtime_error(fmt::format("{}: no optimiser state (an exported policy cannot be resumed)",
+                                           options.resume_from.string()));
+    }
     policy = std::move(loaded.policy);
+    saved_optimizer = std::move(loaded.optimizer);
     counters = loaded.info.counters;
     config.total_env_steps = options.config.total_env_steps;  // the budget may be extended on resume
     spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates, counters.env_steps);
   } else {
-    const rl::VecEnvConfig env = vec_env_config(config, 1, 0);
-    policy = std::make_unique<rl::Policy>(make_actor_critic(env.observation.output, config.threads, config.seed),
-                                          env.observation, config.obs_scale);
+    policy = make_policy(config, config.threads);
   }
   rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy, config.seed);
   PpoLearner learner(config, *policy, config.seed);
-  if (!options.resume_from.empty()) {
-    load_optimizer_state(options.resume_from, learner.optimizer());
+  if (saved_optimizer) {
+    nn::Adam& adam = learner.optimizer();
+    std::copy(saved_optimizer->m().begin(), saved_optimizer->m().end(), adam.m().begin());
+    std::copy(saved_optimizer->v().begin(), saved_optimizer->v().end(), adam.v().begin());
+    adam.set_steps(saved_optimizer->steps());
     worker.rng().set_state(counters.sampling_rng);
     learner.rng().set_state(counters.shuffle_rng);
-    worker.envs().reseed(counters.env_rng);
+    worker.envs().restore(counters.envs);
+    worker.set_sequence(counters.chunk_sequence);
     worker.set_env_steps(counters.env_steps);
   }
   MetricsLog metrics(options.run_dir / "metrics.jsonl");
@@ -54,7 +62,8 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
   auto save = [&](const std::filesystem::path& path) {
     counters.sampling_rng = worker.rng().state();
     counters.shuffle_rng = learner.rng().state();
-    counters.env_rng = worker.envs().rng_state();
+    counters.envs = worker.envs().snapshot();
+    counters.chunk_sequence = worker.sequence();
     save_policy_checkpoint(path, *policy, &learner.optimizer(), PolicyCheckpoint{config, counters, options.maps_label, {}});
   };
 
@@ -65,12 +74,16 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
   const std::int64_t total_updates = config.num_updates();
   const std::int64_t start_updates = counters.updates;
   const auto start_time = std::chrono::steady_clock::now();
+  // Periodic checkpoints already on disk (a resumed run) count against keep_checkpoints too.
   std::vector<std::filesystem::path> kept;
+  for (const auto& entry : std::filesystem::directory_iterator(options.run_dir / "checkpoints")) {
+    if (entry.path().filename().string().starts_with("update_")) kept.push_back(entry.path());
+  }
+  std::sort(kept.begin(), kept.end());
   while (counters.updates < total_updates) {
     if (options.stop_after_updates >= 0 && counters.updates - start_updates >= options.stop_after_updates) break;
     worker.collect(config.num_steps, counters.policy_version, chunk);
-    const double progress = static_cast<double>(counters.updates) / static_cast<double>(total_updates);
-    const UpdateMetrics m = learner.update(std::span(&chunk, 1), progress);
+    const UpdateMetrics m = learner.update(std::span(&chunk, 1), counters.updates + 1, total_updates);
     ++counters.updates;
     ++counters.policy_version;
     counters.env_steps = worker.env_steps();

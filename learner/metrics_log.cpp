@@ -58,7 +58,7 @@ void MetricsLog::write(std::int64_t update, std::int64_t env_steps, const Update
                        double sps) {
   // JSON has no NaN: metrics without data yet are written as null.
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  const nlohmann::json j{{"update", update},
+  nlohmann::json j{{"update", update},
                          {"global_step", env_steps},
                          {"charts/SPS", sps},
                          {"charts/learning_rate", m.learning_rate},
@@ -68,13 +68,9 @@ void MetricsLog::write(std::int64_t update, std::int64_t env_steps, const Update
                          {"charts/steps_to_target", num(w.mean_success_length())},
                          {"charts/final_exposure", num(w.mean_final_exposure())},
                          {"charts/episodes", w.total()},
-                         {"losses/value_loss", m.loss.value_loss},
-                         {"losses/policy_loss", m.loss.policy_loss},
-                         {"losses/entropy", m.loss.entropy},
-                         {"losses/approx_kl", m.loss.approx_kl},
-                         {"losses/clipfrac", m.loss.clipfrac},
-                         {"losses/explained_variance", num(m.explained_variance)},
-                         {"losses/grad_norm", m.grad_norm}};
+                   {"losses/explained_variance", num(m.explained_variance)},
+                   {"losses/grad_norm", m.grad_norm}};
+  for (const auto& [name, value] : m.loss.named()) j[name] = value;
   out_ << j.dump() << '\n';
   out_.flush();  // a crash loses at most the record being written
   if (!out_) throw std::runtime_error(fmt::format("{}: write failed", path_.string()));

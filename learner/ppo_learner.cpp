@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "common/nn/optim/grad_clip.hpp"
+#include "common/nn/optim/schedule.hpp"
+
 namespace surveyor::learner {
 
 double explained_variance(std::span<const float> values, std::span<const float> returns) {
@@ -28,7 +31,10 @@ double explained_variance(std::span<const float> values, std::span<const float> 
 }
 
 PpoLearner::PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_t seed)
-    : config_(config), policy_(&policy), adam_(policy.graph().parameters().flat_size()), rng_(seed ^ 0x5EEDF00DULL) {
+    : config_(config),
+      policy_(&policy),
+      adam_(policy.parameters(), nn::AdamConfig{.lr = static_cast<float>(config.learning_rate)}),
+      rng_(seed ^ 0x5EEDF00DULL) {
   validate(config_);
 }
 
@@ -44,22 +50,15 @@ void PpoLearner::gather(std::span<const int> indices) {
   for (std::size_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(indices[k]);
     std::memcpy(mb_obs_.data() + k * pixels, observations_.data() + i * pixels, pixels);
-    mb_actions_[k] = actions_[i];
+    mb_actions_[k] = actions_[i];  // uint8 on the wire, int for the loss
     mb_log_probs_[k] = log_probs_[i];
     mb_values_[k] = values_[i];
     mb_advantages_[k] = advantages_[i];
     mb_returns_[k] = returns_[i];
   }
-  if (config_.norm_adv && n > 1) {
-    const double mean = std::accumulate(mb_advantages_.begin(), mb_advantages_.end(), 0.0) / static_cast<double>(n);
-    double sq = 0.0;
-    for (const float a : mb_advantages_) sq += (a - mean) * (a - mean);
-    const double std = std::sqrt(sq / static_cast<double>(n - 1));  // torch.std is unbiased
-    for (float& a : mb_advantages_) a = static_cast<float>((a - mean) / (std + 1e-8));
-  }
 }
 
-UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, double progress) {
+UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates) {
   const std::size_t pixels = static_cast<std::size_t>(policy_->observation().pixels());
   // Flatten every chunk into one batch, with GAE computed per chunk on the scaled rewards.
   std::size_t total = 0;
@@ -95,10 +94,18 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, doubl
 
   UpdateMetrics metrics;
   metrics.explained_variance = explained_variance(values_, returns_);
-  metrics.learning_rate = config_.anneal_lr ? config_.learning_rate * std::max(0.0, 1.0 - progress) : config_.learning_rate;
+  const auto lr0 = static_cast<float>(config_.learning_rate);
+  adam_.set_lr(config_.anneal_lr ? nn::linear_anneal(lr0, update, num_updates) : lr0);
+  metrics.learning_rate = adam_.lr();
+  const nn::PpoLossConfig loss_config{.clip_coef = config_.clip_coef,
+                                      .clip_vloss = config_.clip_vloss,
+                                      .ent_coef = config_.ent_coef,
+                                      .vf_coef = config_.vf_coef,
+                                      .norm_adv = config_.norm_adv};
   const std::size_t minibatch = std::max<std::size_t>(1, total / static_cast<std::size_t>(config_.num_minibatches));
   std::vector<int> order(total);
-  nn::ParameterStore& params = policy_->graph().parameters();
+  nn::ParameterStore& params = policy_->parameters();
+  nn::ThreadPool* pool = &policy_->model().graph().pool();
   double grad_norm_sum = 0.0;
   for (int epoch = 0; epoch < config_.update_epochs; ++epoch) {
     std::iota(order.begin(), order.end(), 0);
@@ -106,19 +113,18 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, doubl
     for (std::size_t start = 0; start + minibatch <= total; start += minibatch) {
       gather(std::span<const int>(order).subspan(start, minibatch));
       const int b = static_cast<int>(minibatch);
-      const std::span<const float> out = policy_->forward(mb_obs_, b);
-      grad_.resize(b, nn::Shape{1, 1, rl::kNetOutputs});
-      const PpoLossMetrics m = ppo_loss(out, PpoBatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
-                                        PpoLossParams{config_.clip_coef, config_.clip_vloss, config_.ent_coef, config_.vf_coef},
-                                        grad_.values());
+      const nn::Tensor& head = policy_->model().forward(mb_obs_, b);
+      const nn::PpoLossMetrics m = nn::ppo_loss(
+          head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_}, loss_config, grad_);
       params.zero_grads();
-      policy_->graph().backward(grad_);
-      grad_norm_sum += clip_grad_norm(params.grads(), config_.max_grad_norm);
-      adam_.step(params.values(), params.grads(), metrics.learning_rate);
+      policy_->model().backward(grad_);
+      grad_norm_sum += nn::clip_grad_norm(params.grads(), config_.max_grad_norm, pool);
+      adam_.step(params, pool);
       metrics.loss.loss += m.loss;
-      metrics.loss.policy_loss += m.policy_loss;
-      metrics.loss.value_loss += m.value_loss;
+      metrics.loss.pg_loss += m.pg_loss;
+      metrics.loss.v_loss += m.v_loss;
       metrics.loss.entropy += m.entropy;
+      metrics.loss.old_approx_kl += m.old_approx_kl;
       metrics.loss.approx_kl += m.approx_kl;
       metrics.loss.clipfrac += m.clipfrac;
       ++metrics.minibatches;
@@ -127,9 +133,10 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, doubl
   }
   const double k = std::max(1, metrics.minibatches);
   metrics.loss.loss /= k;
-  metrics.loss.policy_loss /= k;
-  metrics.loss.value_loss /= k;
+  metrics.loss.pg_loss /= k;
+  metrics.loss.v_loss /= k;
   metrics.loss.entropy /= k;
+  metrics.loss.old_approx_kl /= k;
   metrics.loss.approx_kl /= k;
   metrics.loss.clipfrac /= k;
   metrics.grad_norm = grad_norm_sum / k;

@@ -11,14 +11,14 @@
 #include "common/rl/gae.hpp"
 #include "common/rl/policy.hpp"
 #include "common/rl/rollout.hpp"
-#include "learner/adam.hpp"
+#include "common/nn/losses/ppo_loss.hpp"
+#include "common/nn/optim/adam.hpp"
 #include "learner/ppo_config.hpp"
-#include "learner/ppo_loss.hpp"
 
 namespace surveyor::learner {
 
 struct UpdateMetrics {
-  PpoLossMetrics loss;              // averaged over the update's minibatches
+  nn::PpoLossMetrics loss;          // averaged over the update's minibatches
   double explained_variance = 0.0;  // 1 - Var(R - V) / Var(R) over the batch
   double learning_rate = 0.0;
   double grad_norm = 0.0;           // mean pre-clip global norm
@@ -31,12 +31,12 @@ class PpoLearner {
   // `policy` is the network being trained (the learner's own copy); must outlive the learner.
   PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_t seed);
 
-  // One PPO update on `chunks` (any number, any T x N each). `progress` in [0, 1] anneals the learning
-  // rate: lr = learning_rate * (1 - progress) when anneal_lr.
-  UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, double progress);
+  // One PPO update on `chunks` (any number, any T x N each): update number `update` (1-based) of
+  // `num_updates`, which anneals the learning rate linearly when anneal_lr (nn::linear_anneal).
+  UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates);
 
-  [[nodiscard]] Adam& optimizer() { return adam_; }
-  [[nodiscard]] const Adam& optimizer() const { return adam_; }
+  [[nodiscard]] nn::Adam& optimizer() { return adam_; }
+  [[nodiscard]] const nn::Adam& optimizer() const { return adam_; }
   [[nodiscard]] nn::Rng& rng() { return rng_; }
   [[nodiscard]] const nn::Rng& rng() const { return rng_; }
 
@@ -45,14 +45,15 @@ class PpoLearner {
 
   PpoConfig config_;
   rl::Policy* policy_;
-  Adam adam_;
+  nn::Adam adam_;
   nn::Rng rng_;  // minibatch shuffling
   // The flattened batch.
   std::vector<std::uint8_t> observations_;
   std::vector<std::uint8_t> actions_;
   std::vector<float> log_probs_, values_, advantages_, returns_;
   // One minibatch.
-  std::vector<std::uint8_t> mb_obs_, mb_actions_;
+  std::vector<std::uint8_t> mb_obs_;
+  std::vector<int> mb_actions_;
   std::vector<float> mb_log_probs_, mb_values_, mb_advantages_, mb_returns_;
   nn::Tensor grad_;
 };

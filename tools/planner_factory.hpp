@@ -1,5 +1,7 @@
 #pragma once
-// Builds planners by their stable names (frontier, nearest; later ppo, frontier+pred, ppo+pred).
+// Builds planners by their stable names: frontier (cost-utility), nearest, ppo (a trained policy from
+// --checkpoint, optionally with the frontier fallback); later frontier+pred, ppo+pred.
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -15,13 +17,18 @@ struct PlannerOptions {
   std::string name = "frontier";                // planner name
   planning::FrontierConfig frontier;            // cost-utility settings (defaults: the tuned values)
   std::string form = "exp";                     // cost-utility form: linear | exp
+  std::string checkpoint;                       // ppo: the policy checkpoint
+  bool sample = false;                          // ppo: sample instead of greedy
+  std::uint64_t seed = 1;                       // ppo: sampling seed
+  int fallback_after = 0;                       // ppo: frontier fallback after this many moves without a new cell
 };
 
-// Declares --planner, --lambda, --form on `cmd`.
+// Declares --planner, --lambda, --form, --checkpoint, --sample, --seed, --fallback-after on `cmd`.
 void add_planner_options(CLI::App& cmd, PlannerOptions& options);
 
 // A function that makes one fresh planner per call (each worker thread owns its own).
-// Throws std::invalid_argument for an unknown planner name or form.
+// Throws std::invalid_argument for an unknown planner name or form, and std::runtime_error for a
+// checkpoint that cannot be loaded (loaded once here, so a bad file fails before any episode runs).
 [[nodiscard]] std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const PlannerOptions& options);
 
 }  // namespace surveyor::tools

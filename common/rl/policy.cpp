@@ -4,15 +4,18 @@
 
 #include <fmt/format.h>
 
+#include "common/nn/losses/categorical.hpp"
+
 namespace surveyor::rl {
 
-Policy::Policy(std::unique_ptr<nn::Graph> graph, const sim::ObservationConfig& observation, float input_scale)
-    : graph_(std::move(graph)), observation_(observation), input_scale_(input_scale) {
+Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation)
+    : model_(std::move(model)), observation_(observation) {
   sim::validate_observation_config(observation_);
-  const nn::Shape in = graph_->input_shape();
-  if (in != nn::Shape{observation_.output, observation_.output, 1} || graph_->output_shape().size() != kNetOutputs) {
-    throw std::invalid_argument(fmt::format("Policy: network maps {} to {}, expected {}x{}x1 to 9 outputs", in.str(),
-                                            graph_->output_shape().str(), observation_.output, observation_.output));
+  const models::ActorCriticConfig& c = model_->config();
+  if (c.height != observation_.output || c.width != observation_.output || c.channels != 1 || c.num_actions != kNumActions) {
+    throw std::invalid_argument(fmt::format("Policy: network takes {}x{}x{} images to {} actions, expected {}x{}x1 to {}",
+                                            c.height, c.width, c.channels, c.num_actions, observation_.output,
+                                            observation_.output, kNumActions));
   }
 }
 
@@ -22,18 +25,29 @@ std::span<const float> Policy::forward(std::span<const std::uint8_t> observation
     throw std::invalid_argument(fmt::format("Policy::forward: {} bytes for a batch of {} images of {} pixels",
                                             observations.size(), batch, pixels));
   }
-  const nn::Tensor& out = graph_->forward_bytes(observations, batch, graph_->input_shape(), input_scale_);
-  return out.values();
+  return model_->forward(observations, batch).values();
 }
 
 void Policy::act(std::span<const std::uint8_t> observations, int batch, nn::Rng& rng, std::span<int> actions,
                  std::span<float> log_probs, std::span<float> values) {
   const std::span<const float> out = forward(observations, batch);
+  float lp[kNumActions];
   for (int i = 0; i < batch; ++i) {
-    const float* o = out.data() + static_cast<std::size_t>(i) * kNetOutputs;
     const auto k = static_cast<std::size_t>(i);
-    actions[k] = sample_action(o, rng, &log_probs[k]);
-    values[k] = o[kNumActions];
+    const std::span<const float> logits = out.subspan(k * kNetOutputs, kNumActions);
+    const int a = nn::sample_categorical(logits, rng);
+    nn::log_softmax(logits, lp);
+    actions[k] = a;
+    log_probs[k] = lp[a];
+    values[k] = out[k * kNetOutputs + kNumActions];
+  }
+}
+
+void Policy::act_greedy(std::span<const std::uint8_t> observations, int batch, std::span<int> actions) {
+  const std::span<const float> out = forward(observations, batch);
+  for (int i = 0; i < batch; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    actions[k] = nn::argmax(out.subspan(k * kNetOutputs, kNumActions));
   }
 }
 

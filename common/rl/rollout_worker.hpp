@@ -28,6 +28,9 @@ class RolloutWorker {
   // The action-sampling stream, for checkpoints.
   [[nodiscard]] nn::Rng& rng() { return rng_; }
   void set_env_steps(std::int64_t steps) { env_steps_ = steps; }
+  // The next chunk's sequence number (checkpointed so a resumed worker continues the numbering).
+  [[nodiscard]] std::uint64_t sequence() const { return sequence_; }
+  void set_sequence(std::uint64_t sequence) { sequence_ = sequence; }
 
  private:
   std::string actor_id_;

@@ -15,6 +15,7 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
   const auto n = static_cast<std::size_t>(config.num_envs);
   for (std::size_t i = 0; i < n; ++i) envs_.push_back(std::make_unique<sim::MappingEnv>(config.env));
   returns_.assign(n, 0.0F);
+  episodes_.resize(n);
   observations_.assign(n * static_cast<std::size_t>(observation_size()), 0);
   scratch_.assign(static_cast<std::size_t>(config.observation.window * config.observation.window), 0);
   if (config.random_start) {
@@ -36,29 +37,58 @@ std::uint64_t VecEnv::next_random() {
   return z ^ (z >> 31);
 }
 
-void VecEnv::reseed(std::uint64_t rng_state) {
-  rng_state_ = rng_state;
-  for (int i = 0; i < config_.num_envs; ++i) begin_episode(i);
+VecEnvSnapshot VecEnv::snapshot() const { return VecEnvSnapshot{rng_state_, episodes_}; }
+
+void VecEnv::restore(const VecEnvSnapshot& snapshot) {
+  if (snapshot.envs.size() != envs_.size()) {
+    throw std::invalid_argument(fmt::format("VecEnv::restore: snapshot has {} envs, this VecEnv {}", snapshot.envs.size(), envs_.size()));
+  }
+  for (std::size_t i = 0; i < envs_.size(); ++i) {
+    const EnvSnapshot& e = snapshot.envs[i];
+    if (e.map_index < 0 || static_cast<std::size_t>(e.map_index) >= maps_->size()) {
+      throw std::invalid_argument(fmt::format("VecEnv::restore: env {} map_index {} outside [0, {})", i, e.map_index, maps_->size()));
+    }
+    const Map& map = (*maps_)[static_cast<std::size_t>(e.map_index)];
+    if (e.start_cell < 0 || e.start_cell >= map.cell_count() || map.obstacle[static_cast<std::size_t>(e.start_cell)] != 0) {
+      throw std::invalid_argument(fmt::format("VecEnv::restore: env {} start_cell {} is not a free cell of map {}", i, e.start_cell, e.map_index));
+    }
+    start_episode(static_cast<int>(i), static_cast<std::size_t>(e.map_index), e.start_cell);
+    sim::MappingEnv& env = *envs_[i];
+    for (std::size_t t = 0; t < e.actions.size(); ++t) {
+      if (e.actions[t] >= 8) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} action {} is {}", i, t, e.actions[t]));
+      if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode ended before action {}", i, t));
+      returns_[i] += env.step(e.actions[t]).reward;
+    }
+    if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));
+    episodes_[i].actions = e.actions;
+    encode(static_cast<int>(i));
+  }
+  rng_state_ = snapshot.rng_state;
 }
 
 void VecEnv::begin_episode(int i) {
   const std::size_t m = next_random() % maps_->size();
   const Map& map = (*maps_)[m];
-  sim::MappingEnv& env = *envs_[static_cast<std::size_t>(i)];
+  int start = map.start.y * map.width + map.start.x;
   if (config_.random_start) {
     const auto& cells = free_cells_[m];
-    const int c = cells[next_random() % cells.size()];
-    env.reset(map, Cell{c % map.width, c / map.width});
-  } else {
-    env.reset(map);
+    start = cells[next_random() % cells.size()];
   }
+  start_episode(i, m, start);
   // A start that already meets the target (tiny map) would be a zero-length episode: draw again.
-  if (env.done()) {
+  if (envs_[static_cast<std::size_t>(i)]->done()) {
     begin_episode(i);
     return;
   }
-  returns_[static_cast<std::size_t>(i)] = 0.0F;
   encode(i);
+}
+
+void VecEnv::start_episode(int i, std::size_t map_index, int start_cell) {
+  const Map& map = (*maps_)[map_index];
+  const auto k = static_cast<std::size_t>(i);
+  envs_[k]->reset(map, Cell{start_cell % map.width, start_cell / map.width});
+  returns_[k] = 0.0F;
+  episodes_[k] = EnvSnapshot{static_cast<int>(map_index), start_cell, {}};
 }
 
 void VecEnv::encode(int i) {
@@ -77,6 +107,7 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
   for (std::size_t i = 0; i < n; ++i) {
     sim::MappingEnv& env = *envs_[i];
     const sim::StepResult r = env.step(actions[i]);
+    episodes_[i].actions.push_back(static_cast<std::uint8_t>(actions[i]));
     rewards[i] = r.reward;
     dones[i] = r.done ? 1.0F : 0.0F;
     returns_[i] += r.reward;

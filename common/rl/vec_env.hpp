@@ -31,6 +31,18 @@ struct EpisodeStats {
   bool success = false;
 };
 
+// One env's episode so far, enough to replay it (VecEnv::snapshot).
+struct EnvSnapshot {
+  int map_index = 0;                 // into the VecEnv's maps
+  int start_cell = 0;                // y * width + x
+  std::vector<std::uint8_t> actions; // taken since the episode began, 0..7
+};
+
+struct VecEnvSnapshot {
+  std::uint64_t rng_state = 0;  // the map / start stream
+  std::vector<EnvSnapshot> envs;
+};
+
 class VecEnv {
  public:
   // `maps` must outlive the VecEnv and be non-empty; throws std::invalid_argument otherwise.
@@ -48,15 +60,19 @@ class VecEnv {
   void step(std::span<const int> actions, std::span<float> rewards, std::span<float> dones,
             std::vector<EpisodeStats>& finished);
 
-  // The map/start RNG state, stored in checkpoints.
-  [[nodiscard]] std::uint64_t rng_state() const { return rng_state_; }
-  // Sets the RNG state and starts a fresh episode in every env. (A checkpoint does not hold the envs'
-  // mid-episode state; resume therefore equals an uninterrupted run only when checkpoints are taken
-  // at points where the uninterrupted run also restarts every env — see learner/ for how that is kept.)
-  void reseed(std::uint64_t rng_state);
+  // Everything a checkpoint needs to continue exactly where this VecEnv is: the RNG state and, per env,
+  // its map, start cell and the actions taken since the episode began. The simulator is deterministic,
+  // so replaying those actions rebuilds every env's mid-episode state bit for bit; that costs at most
+  // one step limit of replay per env and keeps checkpoints to a few kilobytes.
+  [[nodiscard]] VecEnvSnapshot snapshot() const;
+  // Restores a snapshot taken from a VecEnv with the same config and maps. Throws std::invalid_argument
+  // naming the env and field that does not fit (env count, map index, start cell, action, an episode
+  // that would already have ended).
+  void restore(const VecEnvSnapshot& snapshot);
 
  private:
   void begin_episode(int i);
+  void start_episode(int i, std::size_t map_index, int start_cell);
   void encode(int i);
   std::uint64_t next_random();
 
@@ -64,6 +80,7 @@ class VecEnv {
   const std::vector<Map>* maps_;
   std::vector<std::unique_ptr<sim::MappingEnv>> envs_;
   std::vector<float> returns_;
+  std::vector<EnvSnapshot> episodes_;  // per env: map, start and actions of the running episode
   std::vector<std::uint8_t> observations_;
   std::vector<std::uint8_t> scratch_;
   std::vector<std::vector<int>> free_cells_;  // per map, for random starts

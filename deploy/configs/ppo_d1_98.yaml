@@ -10,5 +10,5 @@ num_steps: 128
 total_env_steps: 4000000
 learning_rate: 0.00025
 ent_coef: 0.01
-threads: 2
+threads: 1  # two runs (98% and 85%) share the 2 cores
 checkpoint_every: 10

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "tests/support/test_maps.hpp"
@@ -59,6 +61,69 @@ TEST(VecEnv, RejectsEmptyMapListAndBadSpans) {
   std::vector<float> r(3), d(3);
   std::vector<EpisodeStats> f;
   EXPECT_THROW(env.step(actions, r, d, f), std::invalid_argument);
+}
+
+// A snapshot taken mid-episode and restored into a fresh VecEnv continues exactly as the original.
+TEST(VecEnv, SnapshotRestoreContinuesBitForBit) {
+  const std::vector<Map> maps{testing::empty_room(12, 10), testing::empty_room(15, 9)};
+  std::vector<int> actions(3);
+  std::vector<float> rewards(3), dones(3), rewards_b(3), dones_b(3);
+  std::vector<EpisodeStats> finished, finished_b;
+  auto act = [&](int t) {
+    for (int i = 0; i < 3; ++i) actions[static_cast<std::size_t>(i)] = (3 * t + i) % 8;
+  };
+  VecEnv a(small_config(), maps);
+  for (int t = 0; t < 27; ++t) {
+    act(t);
+    a.step(actions, rewards, dones, finished);
+  }
+  const VecEnvSnapshot snap = a.snapshot();
+  VecEnv b(small_config(), maps);
+  b.restore(snap);
+  ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()));
+  finished.clear();
+  for (int t = 27; t < 70; ++t) {
+    act(t);
+    a.step(actions, rewards, dones, finished);
+    b.step(actions, rewards_b, dones_b, finished_b);
+    ASSERT_EQ(rewards, rewards_b) << "step " << t;
+    ASSERT_EQ(dones, dones_b) << "step " << t;
+    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin())) << "step " << t;
+  }
+  ASSERT_EQ(finished.size(), finished_b.size());
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    EXPECT_EQ(finished[i].episode_return, finished_b[i].episode_return);  // returns include the replayed part
+    EXPECT_EQ(finished[i].length, finished_b[i].length);
+  }
+}
+
+TEST(VecEnv, RestoreNamesWhatDoesNotFit) {
+  const std::vector<Map> maps{testing::empty_room(12, 10)};
+  VecEnv env(small_config(), maps);
+  auto expect_error = [&](VecEnvSnapshot s, const std::string& needle) {
+    try {
+      env.restore(s);
+      FAIL() << "accepted a snapshot with " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const VecEnvSnapshot good = env.snapshot();
+  VecEnvSnapshot s = good;
+  s.envs.pop_back();
+  expect_error(s, "snapshot has 2 envs");
+  s = good;
+  s.envs[1].map_index = 4;
+  expect_error(s, "env 1 map_index 4");
+  s = good;
+  s.envs[2].start_cell = 0;  // the outer wall
+  expect_error(s, "env 2 start_cell 0");
+  s = good;
+  s.envs[0].actions = {1, 9};
+  expect_error(s, "env 0 action 1 is 9");
+  s = good;
+  s.envs[0].actions.assign(25, 0);  // longer than the 20-step limit
+  expect_error(s, "env 0 episode ended before action");
 }
 
 }  // namespace

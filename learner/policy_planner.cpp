@@ -1,0 +1,58 @@
+#include "learner/policy_planner.hpp"
+
+#include <fmt/format.h>
+
+#include "common/sim/observation.hpp"
+
+namespace surveyor::learner {
+
+PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPlannerOptions& options)
+    : policy_(std::move(policy)), options_(options), fallback_(options.fallback), rng_(options.seed) {
+  const sim::ObservationConfig& o = policy_->observation();
+  observation_.resize(static_cast<std::size_t>(o.pixels()));
+  scratch_.resize(static_cast<std::size_t>(o.window * o.window));
+}
+
+std::string PolicyPlanner::name() const {
+  std::string n = options_.sample ? "ppo (sampled)" : "ppo (greedy)";
+  if (options_.fallback_after > 0) n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);
+  return n;
+}
+
+void PolicyPlanner::reset() {
+  fallback_.reset();
+  last_exposed_ = -1;
+  stalled_moves_ = 0;
+  falling_back_ = false;
+}
+
+std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
+  const int exposed = input.knowledge.exposed_cells();
+  if (exposed != last_exposed_) {
+    stalled_moves_ = 0;
+    falling_back_ = false;
+  } else {
+    ++stalled_moves_;
+  }
+  last_exposed_ = exposed;
+  if (options_.fallback_after > 0 && stalled_moves_ >= options_.fallback_after) falling_back_ = true;
+  if (falling_back_) {
+    const std::optional<int> a = fallback_.act(input);
+    if (a) {
+      ++fallback_moves_;
+      return a;
+    }
+    // Nothing left for the frontier planner to reach: let the policy move (the episode ends at the limit).
+  }
+  sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_);
+  int action = 0;
+  if (options_.sample) {
+    float log_prob = 0.0F, value = 0.0F;
+    policy_->act(observation_, 1, rng_, std::span(&action, 1), std::span(&log_prob, 1), std::span(&value, 1));
+  } else {
+    policy_->act_greedy(observation_, 1, std::span(&action, 1));
+  }
+  return action;
+}
+
+}  // namespace surveyor::learner

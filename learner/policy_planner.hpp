@@ -1,0 +1,54 @@
+#pragma once
+// A trained PPO policy as a planning::Planner, so `surveyor eval` runs it exactly like the frontier
+// planners: the state image is encoded from the knowledge map with the observation settings stored in
+// the checkpoint, and the policy picks the most probable move (or samples one).
+//
+// Frontier fallback (optional): a policy can stall (oscillate, or press against a wall) where its training
+// never took it. When `fallback_after` > 0 and that many consecutive moves exposed no new cell, control
+// passes to the cost-utility frontier planner until a move exposes something again; the policy then takes
+// over. The number of fallback moves is reported, so a result that leans on the baseline shows it.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/nn/rng.hpp"
+#include "common/planning/frontier_planner.hpp"
+#include "common/planning/planner.hpp"
+#include "common/rl/policy.hpp"
+
+namespace surveyor::learner {
+
+struct PolicyPlannerOptions {
+  bool sample = false;       // sample from the policy instead of taking its most probable move
+  std::uint64_t seed = 1;    // for sampling
+  int fallback_after = 0;    // 0 = never fall back; else moves without a new cell before the frontier planner steps in
+  planning::FrontierConfig fallback;  // the fallback planner's settings
+};
+
+class PolicyPlanner final : public planning::Planner {
+ public:
+  PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPlannerOptions& options);
+
+  [[nodiscard]] std::string name() const override;
+  void reset() override;
+  std::optional<int> act(const planning::PlannerInput& input) override;
+
+  // Moves decided by the fallback planner since construction (over all episodes).
+  [[nodiscard]] std::int64_t fallback_moves() const { return fallback_moves_; }
+
+ private:
+  std::unique_ptr<rl::Policy> policy_;
+  PolicyPlannerOptions options_;
+  planning::FrontierPlanner fallback_;
+  nn::Rng rng_;
+  std::vector<std::uint8_t> observation_, scratch_;
+  int last_exposed_ = -1;
+  int stalled_moves_ = 0;
+  bool falling_back_ = false;
+  std::int64_t fallback_moves_ = 0;
+};
+
+}  // namespace surveyor::learner
