@@ -1,4 +1,4 @@
-# CLI integration tests.
+# CLI unit and integration tests (the integration tests run the real surveyor binary).
 surveyor_add_test(test_tools SOURCES eval_results_test.cpp LIBS surveyor_tools)
-surveyor_add_test(test_maps_cli SOURCES maps_cli_test.cpp LIBS surveyor_util)
-add_dependencies(test_maps_cli surveyor)
+surveyor_add_test(test_cli SOURCES maps_cli_test.cpp eval_cli_test.cpp LIBS surveyor_util nlohmann_json::nlohmann_json)
+add_dependencies(test_cli surveyor)

@@ -1,7 +1,5 @@
 // Runs the real `surveyor maps ...` binary: good paths produce files, bad inputs exit 1 with a message on
 // stderr that names the offending file, and nothing crashes.
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -9,45 +7,25 @@
 #include <gtest/gtest.h>
 
 #include "common/util/atomic_file.hpp"
-#include "tests/common/maps/temp_dir.hpp"
+#include "tests/support/cli.hpp"
 
 namespace surveyor {
 namespace {
 
 using testing::TempDir;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using testing::run_surveyor;
 
-// Runs `surveyor <args>` with output captured in a file inside `dir`.
-Result run_surveyor(const TempDir& dir, const std::string& args) {
-  const std::string exe = std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor";
-  const auto log = dir.file("cli.log");
-  const std::string cmd = "'" + exe + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.output = std::filesystem::exists(log) ? read_file(log) : "";
-  return r;
-}
-
-// Expects exit code 1 and the output to contain `needle` (usually the file name).
-void expect_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
-  const Result r = run_surveyor(dir, args);
-  EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
-  EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
-}
+using testing::expect_cli_failure;
 
 TEST(MapsCli, GenerateStatsExportImportRenderWorkEndToEnd) {
   TempDir dir;
   const std::string set = dir.file("d1.maps").string();
   ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 5 --seed 1 --out " + set).exit_code, 0);
-  const Result stats = run_surveyor(dir, "maps stats " + set);
+  const testing::CliResult stats = run_surveyor(dir, "maps stats " + set);
   EXPECT_EQ(stats.exit_code, 0);
   EXPECT_NE(stats.output.find("3,720 (0) cells"), std::string::npos) << stats.output;
-  const Result json = run_surveyor(dir, "maps stats --json " + set);
+  const testing::CliResult json = run_surveyor(dir, "maps stats --json " + set);
   EXPECT_NE(json.output.find("\"maps\": 5"), std::string::npos) << json.output;
 
   const std::string yaml = dir.file("m.yaml").string();
@@ -56,7 +34,7 @@ TEST(MapsCli, GenerateStatsExportImportRenderWorkEndToEnd) {
   const std::string back = dir.file("back.maps").string();
   ASSERT_EQ(run_surveyor(dir, "maps import --format ros " + yaml + " --out " + back).exit_code, 0);
   ASSERT_EQ(run_surveyor(dir, "maps import --format png " + dir.file("m.png").string() + " --out " + back).exit_code, 0);
-  const Result back_stats = run_surveyor(dir, "maps stats " + back);
+  const testing::CliResult back_stats = run_surveyor(dir, "maps stats " + back);
   EXPECT_NE(back_stats.output.find("kind: imported"), std::string::npos) << back_stats.output;
 
   ASSERT_EQ(run_surveyor(dir, "maps render " + set + " --out " + dir.file("png").string() + " --limit 2").exit_code, 0);
@@ -67,21 +45,21 @@ TEST(MapsCli, GenerateStatsExportImportRenderWorkEndToEnd) {
 TEST(MapsCli, BadGeneratorArgumentsExitOneNamingThem) {
   TempDir dir;
   const std::string out = dir.file("x.maps").string();
-  expect_failure(dir, "maps generate --kind d3 --count 5 --seed 1 --out " + out, "'d3'");
-  expect_failure(dir, "maps generate --kind d1 --count 0 --seed 1 --out " + out, "--count 0");
-  expect_failure(dir, "maps generate --kind d1 --count 1 --seed 1 --out " + dir.file("no/dir/x.maps").string(), "x.maps");
+  expect_cli_failure(dir, "maps generate --kind d3 --count 5 --seed 1 --out " + out, "'d3'");
+  expect_cli_failure(dir, "maps generate --kind d1 --count 0 --seed 1 --out " + out, "--count 0");
+  expect_cli_failure(dir, "maps generate --kind d1 --count 1 --seed 1 --out " + dir.file("no/dir/x.maps").string(), "x.maps");
 }
 
 TEST(MapsCli, MissingAndTruncatedMapSetsExitOneNamingTheFile) {
   TempDir dir;
-  expect_failure(dir, "maps stats " + dir.file("absent.maps").string(), "absent.maps");
+  expect_cli_failure(dir, "maps stats " + dir.file("absent.maps").string(), "absent.maps");
   const std::string set = dir.file("full.maps").string();
   ASSERT_EQ(run_surveyor(dir, "maps generate --kind d2 --count 3 --seed 1 --out " + set).exit_code, 0);
   const std::string data = read_file(set);
   const auto cut = dir.write("cut.maps", data.substr(0, data.size() - 10));
-  expect_failure(dir, "maps stats " + cut.string(), "cut.maps: truncated");
-  expect_failure(dir, "maps render " + cut.string() + " --out " + dir.file("r").string(), "cut.maps");
-  expect_failure(dir, "maps export " + set + " --index 7 --format png --out " + dir.file("p.png").string(), "--index 7");
+  expect_cli_failure(dir, "maps stats " + cut.string(), "cut.maps: truncated");
+  expect_cli_failure(dir, "maps render " + cut.string() + " --out " + dir.file("r").string(), "cut.maps");
+  expect_cli_failure(dir, "maps export " + set + " --index 7 --format png --out " + dir.file("p.png").string(), "--index 7");
 }
 
 TEST(MapsCli, BadImportsExitOneNamingTheFileAndProblem) {
@@ -90,17 +68,17 @@ TEST(MapsCli, BadImportsExitOneNamingTheFileAndProblem) {
   const std::string yaml =
       "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   dir.write("m.pgm", std::string("P5\n3 1\n200\n") + '\xfe' + '\0' + '\xfe');
-  expect_failure(dir, "maps import --format ros " + dir.write("m.yaml", yaml).string() + out, "m.pgm: bad PGM: maxval 200");
+  expect_cli_failure(dir, "maps import --format ros " + dir.write("m.yaml", yaml).string() + out, "m.pgm: bad PGM: maxval 200");
   dir.write("w.pgm", std::string("P5\n2 1\n255\n") + std::string(2, '\0'));
-  expect_failure(dir, "maps import --format ros " + dir.write("w.yaml", "image: w.pgm\n" + yaml.substr(13)).string() + out,
+  expect_cli_failure(dir, "maps import --format ros " + dir.write("w.yaml", "image: w.pgm\n" + yaml.substr(13)).string() + out,
                  "w.yaml: map has no free cell");
   dir.write("s.pgm", std::string("P5\n2 1\n255\n") + '\xfe' + '\0');
   const auto start_yaml = dir.write("s.yaml", "image: s.pgm\n" + yaml.substr(13) + "surveyor_start: [1, 0]\n");
-  expect_failure(dir, "maps import --format ros " + start_yaml.string() + out, "s.yaml: start (1, 0) is inside a wall");
+  expect_cli_failure(dir, "maps import --format ros " + start_yaml.string() + out, "s.yaml: start (1, 0) is inside a wall");
   const auto no_verts = dir.write("nv.json", "{\"id\": \"x\"}");
-  expect_failure(dir, "maps import --format houseexpo " + no_verts.string() + out, "nv.json: missing field 'verts'");
-  expect_failure(dir, "maps import --format dungeon " + dir.file("gone.png").string() + out, "gone.png");
-  expect_failure(dir, "maps import --format bmp " + no_verts.string() + out, "'bmp'");
+  expect_cli_failure(dir, "maps import --format houseexpo " + no_verts.string() + out, "nv.json: missing field 'verts'");
+  expect_cli_failure(dir, "maps import --format dungeon " + dir.file("gone.png").string() + out, "gone.png");
+  expect_cli_failure(dir, "maps import --format bmp " + no_verts.string() + out, "'bmp'");
   EXPECT_FALSE(std::filesystem::exists(dir.file("i.maps")));
 }
 

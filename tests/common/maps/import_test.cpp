@@ -8,7 +8,7 @@
 #include "common/maps/invariants.hpp"
 #include "common/maps/render.hpp"
 #include "common/maps/stats.hpp"
-#include "tests/common/maps/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace surveyor::maps {
 namespace {
@@ -139,7 +139,7 @@ TEST(Import, BadHouseExpoFilesAreRejectedNamingFileAndProblem) {
       {"houseexpo_absent.json", "cannot open file"},
   };
   for (const auto& [file, problem] : cases) {
-    const std::string msg = error_of([&] { (void)import_houseexpo(test_data(file), 0.25); });
+    const std::string msg = error_of([&, f = file] { (void)import_houseexpo(test_data(f), 0.25); });
     EXPECT_NE(msg.find(file), std::string::npos) << msg;
     EXPECT_NE(msg.find(problem), std::string::npos) << msg;
   }

@@ -7,7 +7,7 @@
 #include "common/maps/byte_io.hpp"
 #include "common/maps/generate.hpp"
 #include "common/util/atomic_file.hpp"
-#include "tests/common/maps/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::maps {
@@ -152,7 +152,9 @@ TEST(MapSet, RandomlyCorruptedPayloadsThrowAndNeverCrash) {
   write_map_set(dir.file("ok.maps"), generate_map_set(MapKind::kD2, 3, 1));
   const std::string file = read_file(dir.file("ok.maps"));
   std::uint64_t payload_size = 0;
-  for (int i = 0; i < 8; ++i) payload_size |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(file[16 + i])) << (8 * i);
+  for (std::size_t i = 0; i < 8; ++i) {
+    payload_size |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(file[16 + i])) << (8 * i);
+  }
   std::vector<std::uint8_t> payload(payload_size);
   uLongf len = static_cast<uLongf>(payload_size);
   ASSERT_EQ(uncompress(payload.data(), &len, reinterpret_cast<const Bytef*>(file.data() + 32), file.size() - 32), Z_OK);

@@ -5,7 +5,7 @@
 #include "common/maps/generate.hpp"
 #include "common/maps/pgm.hpp"
 #include "common/util/atomic_file.hpp"
-#include "tests/common/maps/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::maps {
@@ -86,7 +86,7 @@ TEST(RosMap, MalformedPgmHeadersAreRejectedNamingTheFile) {
       {"P2\n1 1\n255\n300\n", "pixel value 300"},
   };
   for (const auto& [data, problem] : cases) {
-    const std::string msg = error_of([&] { (void)parse_pgm(data, "bad.pgm"); });
+    const std::string msg = error_of([d = data] { (void)parse_pgm(d, "bad.pgm"); });
     EXPECT_NE(msg.find("bad.pgm: bad PGM"), std::string::npos) << msg;
     EXPECT_NE(msg.find(problem), std::string::npos) << msg;
   }

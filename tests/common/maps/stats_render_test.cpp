@@ -2,7 +2,7 @@
 
 #include "common/maps/render.hpp"
 #include "common/maps/stats.hpp"
-#include "tests/common/maps/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::maps {

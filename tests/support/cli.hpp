@@ -1,0 +1,41 @@
+#pragma once
+// Runs the real `surveyor` binary from tests: exit code and combined output, for end-to-end and
+// bad-input tests of the CLI.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "common/util/atomic_file.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace surveyor::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `surveyor <args>` with output captured in a file inside `dir`.
+inline CliResult run_surveyor(const TempDir& dir, const std::string& args) {
+  const std::string exe = std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor";
+  const auto log = dir.file("cli.log");
+  const std::string cmd = "'" + exe + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.output = std::filesystem::exists(log) ? read_file(log) : "";
+  return r;
+}
+
+// Expects exit code 1 and the output to contain `needle` (usually the file or the option at fault).
+inline void expect_cli_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
+  const CliResult r = run_surveyor(dir, args);
+  EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+}
+
+}  // namespace surveyor::testing

@@ -1,0 +1,79 @@
+// The real `surveyor eval`, `tune-frontier` and `train` binaries end to end on tiny inputs, and every
+// bad input exits 1 with a message naming the file or the option.
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/util/atomic_file.hpp"
+#include "tests/support/cli.hpp"
+
+namespace surveyor {
+namespace {
+
+using testing::expect_cli_failure;
+using testing::run_surveyor;
+using testing::TempDir;
+
+std::string make_set(const TempDir& dir, int count) {
+  const std::string set = dir.file("d2.maps").string();
+  EXPECT_EQ(run_surveyor(dir, "maps generate --kind d2 --count " + std::to_string(count) + " --seed 1000 --out " + set).exit_code, 0);
+  return set;
+}
+
+TEST(EvalCli, RunsPlannersWritesJsonAndPathsAndCompares) {
+  TempDir dir;
+  const std::string set = make_set(dir, 3);
+  for (const std::string planner : {"frontier", "nearest"}) {
+    const auto r = run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --target 0.85 --json " +
+                                         dir.file(planner + ".json").string() + " --paths " + dir.file("paths").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("success"), std::string::npos);
+  }
+  const auto j = nlohmann::json::parse(read_file(dir.file("frontier.json")));
+  EXPECT_EQ(j.at("episodes").size(), 3U);
+  EXPECT_TRUE(j.at("episodes")[0].contains("exposure_curve"));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("paths/0000_frontier.png")));
+  const auto cmp = run_surveyor(dir, "eval --compare " + dir.file("frontier.json").string() + " " + dir.file("nearest.json").string());
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
+  EXPECT_NE(cmp.output.find("baseline"), std::string::npos) << cmp.output;
+}
+
+TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
+  TempDir dir;
+  const std::string set = make_set(dir, 1);
+  expect_cli_failure(dir, "eval --maps " + dir.file("missing.maps").string() + " --planner frontier", "missing.maps");
+  expect_cli_failure(dir, "eval --maps " + set + " --target 1.5", "--target 1.5");
+  expect_cli_failure(dir, "eval --maps " + set + " --target 0", "outside (0, 1]");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner teleport", "teleport");
+  expect_cli_failure(dir, "eval --maps " + set + " --form cubic", "cubic");
+  const auto truncated = dir.write("trunc.maps", read_file(set).substr(0, 20));
+  expect_cli_failure(dir, "eval --maps " + truncated.string(), "trunc.maps");
+  const auto bad_json = dir.write("bad.json", "{\"planner\": \"frontier\"}");
+  expect_cli_failure(dir, "eval --compare " + bad_json.string(), "bad.json");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --target -1", "--target -1");
+}
+
+TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
+  TempDir dir;
+  const std::string set = make_set(dir, 4);
+  const std::string run = dir.file("run").string();
+  const std::string small = " --num_envs=2 --num_steps=16 --num_minibatches=2 --update_epochs=1 --obs_window=64 --obs_output=64"
+                            " --total_env_steps=320 --threads=1 --checkpoint_every=2";
+  auto r = run_surveyor(dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run + " --stop-after-updates 3" + small);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run/checkpoints/latest.safetensors")));
+  r = run_surveyor(dir, "train --local --maps " + set + " --run-dir " + run + " --resume " + run + "/checkpoints/latest.safetensors" + small);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed"), std::string::npos) << r.output;
+  // 3 updates, then the remaining 7 of 320 / 32 = 10: one metrics record per update.
+  const std::string metrics = read_file(dir.file("run/metrics.jsonl"));
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 10);
+  expect_cli_failure(dir, "train --local --maps " + set + " --learning_rate=fast", "learning_rate");
+  expect_cli_failure(dir, "train --local --maps " + set + " --no_such_field=1", "no_such_field");
+  expect_cli_failure(dir, "train --local --maps " + set + " --target 2", "target_exposure");
+  expect_cli_failure(dir, "train --local --maps " + set + " --resume " + dir.write("junk.safetensors", "junk").string(), "junk.safetensors");
+}
+
+}  // namespace
+}  // namespace surveyor
