@@ -10,10 +10,7 @@ clang_format=${CLANG_FORMAT:-clang-format}
 if (($#)); then
   files=("$@")
 else
-  mapfile -t paths < <(grep -vE '^\s*(#|$)' tools/format-checked.txt)
-  # Tracked files plus new ones not yet added (but never ignored build output).
-  mapfile -t files < <(git ls-files --cached --others --exclude-standard -- "${paths[@]}" \
-    | grep -E '\.(cpp|hpp|h|cc)$' | sort -u)
+  mapfile -t files < <(bash tools/checked-files.sh '\.(cpp|hpp|h|cc)$')
 fi
 bad=()
 for f in "${files[@]}"; do

@@ -6,7 +6,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libopenblas-dev libopencv-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libyaml-cpp-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-  iproute2 clang libclang-rt-14-dev
+  iproute2 clang libclang-rt-14-dev clang-format clang-tidy ninja-build
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,11 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${LINT_BUILD_DIR:-build}
 [[ -f $build/compile_commands.json ]] || { echo "lint: no $build/compile_commands.json (configure first)"; exit 1; }
-mapfile -t paths < <(grep -vE '^\s*(#|$)' tools/format-checked.txt)
+mapfile -t paths < <(grep -vE '^\s*(#|!|$)' tools/format-checked.txt)
 if (($#)); then
   files=("$@")
 else
-  mapfile -t files < <(git ls-files --cached --others --exclude-standard -- "${paths[@]}" | grep -E '\.cpp$' | sort -u)
+  mapfile -t files < <(bash tools/checked-files.sh '\.cpp$')
 fi
 # Only the compiled files the build knows (a file outside the build, such as a fuzz target in a build without
 # SURVEYOR_FUZZ, has no command line).

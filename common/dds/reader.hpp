@@ -132,7 +132,7 @@ class Reader {
       const dds_return_t n = check(dds_take(reader_.get(), ptrs.data(), infos.data(), kBatch, want),
                                    std::string("take ") + Binding::kName);
       LoanGuard loan{reader_.get(), ptrs.data(), samples_.size() == kBatch ? 0 : n};
-      for (dds_return_t i = 0; i < n; ++i) {
+      for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {  // n >= 0: check() threw otherwise
         if (!infos[i].valid_data) continue;
         sink(ptrs[i], infos[i]);
         ++taken;

@@ -29,6 +29,7 @@ struct Room {
 std::vector<int> random_widths(int n, int total, Rng& rng) {
   const int extra = total - n * kMinRoomWidth;
   std::vector<int> cuts;
+  cuts.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n - 1; ++i) cuts.push_back(rng.uniform(0, extra));
   std::sort(cuts.begin(), cuts.end());
   cuts.push_back(extra);

@@ -41,13 +41,16 @@ bool inside(const std::vector<Point>& poly, Point p) {
 }  // namespace
 
 Map import_houseexpo(const std::filesystem::path& path, double resolution) {
-  const std::string source = path.string();
+  return parse_houseexpo(read_file(path), resolution, path.stem().string(), path.string());
+}
+
+Map parse_houseexpo(std::string_view json, double resolution, std::string name, const std::string& source) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw std::runtime_error(fmt::format("{}: resolution {} m/cell is not positive", source, resolution));
   }
   nlohmann::json root;
   try {
-    root = nlohmann::json::parse(read_file(path));
+    root = nlohmann::json::parse(json);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: invalid JSON: {}", source, e.what()));
   }
@@ -90,9 +93,8 @@ Map import_houseexpo(const std::filesystem::path& path, double resolution) {
       occ.cells[static_cast<std::size_t>(y * occ.width + x)] = inside(poly, centre) ? CellClass::kFree : CellClass::kWall;
     }
   }
-  const std::string name = root.contains("id") && root["id"].is_string() ? root["id"].get<std::string>()
-                                                                         : path.stem().string();
-  return building_from_occupancy(occ, name, source);
+  if (root.contains("id") && root["id"].is_string()) name = root["id"].get<std::string>();
+  return building_from_occupancy(occ, std::move(name), source);
 }
 
 }  // namespace surveyor::maps

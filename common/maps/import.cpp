@@ -68,8 +68,14 @@ PixelClasses classes_of(const RgbImage& image) {
 }  // namespace
 
 Map import_png(const std::filesystem::path& path, int downscale) {
-  const std::string source = path.string();
-  const RgbImage image = read_rgb_image(path);
+  return import_png_image(read_rgb_image(path), downscale, path.stem().string(), path.string());
+}
+
+Map import_dungeon(const std::filesystem::path& path, int downscale) {
+  return import_dungeon_image(read_rgb_image(path), downscale, path.stem().string(), path.string());
+}
+
+Map import_png_image(const RgbImage& image, int downscale, std::string name, const std::string& source) {
   PixelClasses px = classes_of(image);
   for (std::size_t i = 0; i < px.cls.size(); ++i) {
     const int r = image.rgb[3 * i], g = image.rgb[3 * i + 1], b = image.rgb[3 * i + 2];
@@ -81,12 +87,10 @@ Map import_png(const std::filesystem::path& path, int downscale) {
     const double lum = 0.299 * r + 0.587 * g + 0.114 * b;
     px.cls[i] = lum >= 192.0 ? CellClass::kFree : lum < 64.0 ? CellClass::kWall : CellClass::kOutside;
   }
-  return building_from_occupancy(downscale_pixels(px, downscale, source), path.stem().string(), source);
+  return building_from_occupancy(downscale_pixels(px, downscale, source), std::move(name), source);
 }
 
-Map import_dungeon(const std::filesystem::path& path, int downscale) {
-  const std::string source = path.string();
-  const RgbImage image = read_rgb_image(path);
+Map import_dungeon_image(const RgbImage& image, int downscale, std::string name, const std::string& source) {
   PixelClasses px = classes_of(image);
   for (std::size_t i = 0; i < px.cls.size(); ++i) {
     const double lum = 0.2125 * image.rgb[3 * i] + 0.7154 * image.rgb[3 * i + 1] + 0.0721 * image.rgb[3 * i + 2];
@@ -96,7 +100,7 @@ Map import_dungeon(const std::filesystem::path& path, int downscale) {
   }
   Occupancy occ = downscale_pixels(px, downscale, source);
   if (!occ.start) throw std::runtime_error(fmt::format("{}: no start marker (a block of gray level 208)", source));
-  return building_from_occupancy(occ, path.stem().string(), source);
+  return building_from_occupancy(occ, std::move(name), source);
 }
 
 }  // namespace surveyor::maps

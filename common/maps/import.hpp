@@ -18,14 +18,24 @@
 // least half its pixels are free; otherwise a wall when it has at least as many wall as outside pixels,
 // else outside. The start is the cell holding the centroid of the start pixels and must come out free.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "common/grid/map.hpp"
+#include "common/maps/render.hpp"
 
 namespace surveyor::maps {
 
 [[nodiscard]] Map import_png(const std::filesystem::path& path, int downscale = 1);
 [[nodiscard]] Map import_dungeon(const std::filesystem::path& path, int downscale = 8);
 [[nodiscard]] Map import_houseexpo(const std::filesystem::path& path, double resolution);
+
+// The same importers on data already in memory (decoded pixels, JSON text). `name` is the map's name
+// (the file importers pass the file's stem; HouseExpo's `id` field wins over it); errors name `source`.
+[[nodiscard]] Map import_png_image(const RgbImage& image, int downscale, std::string name, const std::string& source);
+[[nodiscard]] Map import_dungeon_image(const RgbImage& image, int downscale, std::string name,
+                                       const std::string& source);
+[[nodiscard]] Map parse_houseexpo(std::string_view json, double resolution, std::string name,
+                                  const std::string& source);
 
 }  // namespace surveyor::maps

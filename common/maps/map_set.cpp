@@ -71,9 +71,12 @@ Map read_map(detail::ByteReader& in, const std::string& source, std::size_t inde
 }  // namespace
 
 MapSet read_map_set(const std::filesystem::path& path) {
-  const std::string source = path.string();
   const std::string file = read_file(path);
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(file.data());
+  return parse_map_set(std::span(reinterpret_cast<const std::uint8_t*>(file.data()), file.size()), path.string());
+}
+
+MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source) {
+  const std::uint8_t* bytes = file.data();
   if (file.size() < kHeaderBytes) {
     throw std::runtime_error(fmt::format("{}: truncated map-set file: {} bytes, the header alone is {}", source,
                                          file.size(), kHeaderBytes));
@@ -129,7 +132,11 @@ MapSet read_map_set(const std::filesystem::path& path) {
 }
 
 void write_map_set(const std::filesystem::path& path, const MapSet& set) {
-  const std::string source = path.string();
+  const std::vector<std::uint8_t> data = encode_map_set(set, path.string());
+  write_file_atomically(path, std::as_bytes(std::span(data.data(), data.size())));
+}
+
+std::vector<std::uint8_t> encode_map_set(const MapSet& set, const std::string& source) {
   detail::ByteWriter out;
   out.str16(set.kind);
   out.u64(set.seed);
@@ -162,8 +169,7 @@ void write_map_set(const std::filesystem::path& path, const MapSet& set) {
   file.u64(payload.size());
   file.u64(packed_len);
   file.bytes(std::span(packed.data(), packed_len));
-  const auto& data = file.buffer();
-  write_file_atomically(path, std::as_bytes(std::span(data.data(), data.size())));
+  return std::move(file.buffer());
 }
 
 }  // namespace surveyor::maps

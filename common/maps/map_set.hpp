@@ -12,7 +12,9 @@
 // A 62 x 64 D1 map costs about 105 bytes after compression (50,000 maps: 5.2 MB).
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/grid/map.hpp"
@@ -34,8 +36,12 @@ struct MapSet {
 // unknown version, truncation, a checksum mismatch, corrupt compressed data, implausible counts or sizes,
 // or a map that fails validate_map.
 [[nodiscard]] MapSet read_map_set(const std::filesystem::path& path);
+// The same checks on a whole file already in memory; errors name `source`.
+[[nodiscard]] MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source);
 
 // Validates every map first (throws naming the map), then writes with write_file_atomically.
 void write_map_set(const std::filesystem::path& path, const MapSet& set);
+// The file's bytes, as write_map_set writes them; errors name `source`.
+[[nodiscard]] std::vector<std::uint8_t> encode_map_set(const MapSet& set, const std::string& source);
 
 }  // namespace surveyor::maps

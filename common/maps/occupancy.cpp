@@ -55,11 +55,13 @@ Cell default_start(const std::vector<int>& label, int count, int width) {
   double nearest = std::numeric_limits<double>::max();
   for (std::size_t i = 0; i < label.size(); ++i) {
     if (label[i] != static_cast<int>(best)) continue;
-    const double dx = static_cast<double>(i % static_cast<std::size_t>(width)) - cx;
-    const double dy = static_cast<double>(i / static_cast<std::size_t>(width)) - cy;
+    const auto x = static_cast<int>(i % static_cast<std::size_t>(width));
+    const auto y = static_cast<int>(i / static_cast<std::size_t>(width));  // the row: integer division
+    const double dx = x - cx;
+    const double dy = y - cy;
     if (dx * dx + dy * dy < nearest) {
       nearest = dx * dx + dy * dy;
-      start = Cell{static_cast<int>(i % static_cast<std::size_t>(width)), static_cast<int>(i / static_cast<std::size_t>(width))};
+      start = Cell{x, y};
     }
   }
   return start;

@@ -1,5 +1,6 @@
 #include "common/maps/render.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -62,16 +63,24 @@ void write_png(const RgbImage& image, const std::filesystem::path& path) {
 
 RgbImage read_rgb_image(const std::filesystem::path& path) {
   const std::string data = read_file(path);  // names the file when it is missing
+  return decode_rgb_image(std::span(reinterpret_cast<const std::uint8_t*>(data.data()), data.size()), path.string());
+}
+
+RgbImage decode_rgb_image(std::span<const std::uint8_t> encoded, const std::string& source) {
+  if (encoded.empty()) throw std::runtime_error(fmt::format("{}: not a readable image (empty)", source));
+  if (encoded.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::runtime_error(fmt::format("{}: image file is too large", source));
+  }
   cv::Mat bgr;
   try {
-    const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
+    const cv::Mat raw(1, static_cast<int>(encoded.size()), CV_8UC1, const_cast<std::uint8_t*>(encoded.data()));
     bgr = cv::imdecode(raw, cv::IMREAD_COLOR);  // drops alpha, expands gray, reduces 16-bit to 8-bit
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: cannot decode image: {}", path.string(), e.what()));
+    throw std::runtime_error(fmt::format("{}: cannot decode image: {}", source, e.what()));
   }
-  if (bgr.empty()) throw std::runtime_error(fmt::format("{}: not a readable image", path.string()));
+  if (bgr.empty()) throw std::runtime_error(fmt::format("{}: not a readable image", source));
   if (bgr.cols > kMaxMapSide * 64 || bgr.rows > kMaxMapSide * 64) {
-    throw std::runtime_error(fmt::format("{}: image {}x{} is too large", path.string(), bgr.cols, bgr.rows));
+    throw std::runtime_error(fmt::format("{}: image {}x{} is too large", source, bgr.cols, bgr.rows));
   }
   RgbImage image{bgr.cols, bgr.rows, {}};
   image.rgb.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);

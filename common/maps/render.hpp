@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "common/grid/map.hpp"
@@ -32,5 +34,7 @@ void write_png(const RgbImage& image, const std::filesystem::path& path);
 
 // Reads any image OpenCV can decode as 8-bit RGB; throws std::runtime_error naming `path`.
 [[nodiscard]] RgbImage read_rgb_image(const std::filesystem::path& path);
+// Decodes an encoded image (PNG, ...) already in memory; errors name `source`.
+[[nodiscard]] RgbImage decode_rgb_image(std::span<const std::uint8_t> encoded, const std::string& source);
 
 }  // namespace surveyor::maps

@@ -45,26 +45,29 @@ GrayImage read_gray(const std::filesystem::path& path) {
 
 }  // namespace
 
-Map read_ros_map(const std::filesystem::path& yaml_path) {
-  const std::string source = yaml_path.string();
-  const std::string text = read_file(yaml_path);
+RosMapYaml parse_ros_map_yaml(std::string_view text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(fmt::format("{}: invalid YAML: {}", source, e.what()));
   }
   if (!root.IsMap()) throw std::runtime_error(fmt::format("{}: not a ROS map YAML (expected a mapping)", source));
-  const auto image_name = field<std::string>(root, "image", source);
-  const auto resolution = field<double>(root, "resolution", source);
+  RosMapYaml yaml;
+  yaml.image = field<std::string>(root, "image", source);
+  yaml.resolution = field<double>(root, "resolution", source);
   const auto origin = field<std::vector<double>>(root, "origin", source);
-  const auto negate = field<int>(root, "negate", source);
-  const auto occupied = field<double>(root, "occupied_thresh", source);
-  const auto free_thresh = field<double>(root, "free_thresh", source);
-  if (!(resolution > 0.0)) throw std::runtime_error(fmt::format("{}: resolution {} is not positive", source, resolution));
-  if (origin.size() != 3) throw std::runtime_error(fmt::format("{}: origin needs 3 numbers, has {}", source, origin.size()));
-  if (negate != 0 && negate != 1) throw std::runtime_error(fmt::format("{}: negate must be 0 or 1", source));
-  if (!(free_thresh >= 0.0 && free_thresh < occupied && occupied <= 1.0)) {
+  yaml.negate = field<int>(root, "negate", source);
+  yaml.occupied_thresh = field<double>(root, "occupied_thresh", source);
+  yaml.free_thresh = field<double>(root, "free_thresh", source);
+  if (!(yaml.resolution > 0.0)) {
+    throw std::runtime_error(fmt::format("{}: resolution {} is not positive", source, yaml.resolution));
+  }
+  if (origin.size() != 3) {
+    throw std::runtime_error(fmt::format("{}: origin needs 3 numbers, has {}", source, origin.size()));
+  }
+  if (yaml.negate != 0 && yaml.negate != 1) throw std::runtime_error(fmt::format("{}: negate must be 0 or 1", source));
+  if (!(yaml.free_thresh >= 0.0 && yaml.free_thresh < yaml.occupied_thresh && yaml.occupied_thresh <= 1.0)) {
     throw std::runtime_error(fmt::format("{}: thresholds need 0 <= free_thresh < occupied_thresh <= 1", source));
   }
   if (root["mode"]) {
@@ -73,23 +76,32 @@ Map read_ros_map(const std::filesystem::path& yaml_path) {
       throw std::runtime_error(fmt::format("{}: mode '{}' is not supported (trinary or scale)", source, mode));
     }
   }
-  const std::filesystem::path image_path = yaml_path.parent_path() / image_name;
-  const GrayImage image = read_gray(image_path);
-
-  Occupancy occ{image.width, image.height, std::vector<CellClass>(image.pixels.size()), std::nullopt};
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const double v = image.pixels[i] / 255.0;
-    const double p = negate != 0 ? v : 1.0 - v;
-    occ.cells[i] = p > occupied ? CellClass::kWall : p < free_thresh ? CellClass::kFree : CellClass::kOutside;
-  }
   if (root["surveyor_start"]) {
     const auto start = field<std::vector<int>>(root, "surveyor_start", source);
     if (start.size() != 2) throw std::runtime_error(fmt::format("{}: surveyor_start needs [x, y]", source));
-    occ.start = Cell{start[0], start[1]};
+    yaml.start = Cell{start[0], start[1]};
   }
-  const std::string name = root["surveyor_name"] ? field<std::string>(root, "surveyor_name", source)
-                                                 : yaml_path.stem().string();
-  return building_from_occupancy(occ, name, source);
+  if (root["surveyor_name"]) yaml.name = field<std::string>(root, "surveyor_name", source);
+  return yaml;
+}
+
+Map ros_map_from_image(const RosMapYaml& yaml, const GrayImage& image, std::string name, const std::string& source) {
+  Occupancy occ{image.width, image.height, std::vector<CellClass>(image.pixels.size()), yaml.start};
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const double v = image.pixels[i] / 255.0;
+    const double p = yaml.negate != 0 ? v : 1.0 - v;
+    occ.cells[i] = p > yaml.occupied_thresh ? CellClass::kWall
+                   : p < yaml.free_thresh   ? CellClass::kFree
+                                            : CellClass::kOutside;
+  }
+  return building_from_occupancy(occ, yaml.name.value_or(std::move(name)), source);
+}
+
+Map read_ros_map(const std::filesystem::path& yaml_path) {
+  const std::string source = yaml_path.string();
+  const RosMapYaml yaml = parse_ros_map_yaml(read_file(yaml_path), source);
+  const GrayImage image = read_gray(yaml_path.parent_path() / yaml.image);
+  return ros_map_from_image(yaml, image, yaml_path.stem().string(), source);
 }
 
 void write_ros_map(const Map& map, const std::filesystem::path& yaml_path, double resolution) {

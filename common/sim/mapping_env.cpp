@@ -72,7 +72,7 @@ StepResult MappingEnv::step(int action) {
     result.newly_exposed = sense();
     const double e = knowledge_.exposure();
     const double e2 = e * e;
-    result.reward = -1.0F + static_cast<float>(config_.exposure_reward_scale * result.newly_exposed * e2 * e2);
+    result.reward = -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) * e2 * e2);
   } else {
     result.collided = true;
     result.reward = -1.0F - config_.collision_penalty;

@@ -1,11 +1,14 @@
 #include "common/util/config_table.hpp"
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+
+#include "common/util/atomic_file.hpp"
 
 namespace surveyor {
 namespace {
@@ -23,6 +26,49 @@ T parse_number(std::string_view name, std::string_view text) {
     if (!std::isfinite(value)) throw std::invalid_argument(fmt::format("config field '{}': '{}' is not finite", name, text));
   }
   return value;
+}
+
+// Strict UTF-8 (no overlong forms, surrogates or code points above U+10FFFF): configs are written into
+// checkpoints as JSON, which cannot hold anything else.
+bool is_utf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2;
+      cp = c & 0x1Fu;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+      cp = c & 0x0Fu;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4;
+      cp = c & 0x07u;
+    } else {
+      return false;
+    }
+    if (text.size() - i < len) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(text[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    constexpr std::uint32_t kMinOfLength[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMinOfLength[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+
+std::string parse_string(std::string_view name, std::string_view text) {
+  if (!is_utf8(text)) {
+    throw std::invalid_argument(fmt::format("config field '{}': value is not valid UTF-8", name));
+  }
+  return std::string(text);
 }
 
 bool parse_bool(std::string_view name, std::string_view text) {
@@ -63,7 +109,7 @@ void ConfigTable::set(std::string_view name, std::string_view value) {
       [&](auto* p) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, bool>) *p = parse_bool(name, value);
-        else if constexpr (std::is_same_v<T, std::string>) *p = std::string(value);
+        else if constexpr (std::is_same_v<T, std::string>) *p = parse_string(name, value);
         else *p = parse_number<T>(name, value);
       },
       f->target);
@@ -77,24 +123,26 @@ void ConfigTable::set_assignment(std::string_view assignment) {
   set(assignment.substr(0, eq), assignment.substr(eq + 1));
 }
 
-void ConfigTable::load_file(const std::filesystem::path& path) {
+void ConfigTable::load_file(const std::filesystem::path& path) { load_text(read_file(path), path.string()); }
+
+void ConfigTable::load_text(std::string_view text, std::string_view source) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(fmt::format("{}: cannot open config file", path.string()));
+    root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: not valid YAML: {}", path.string(), e.what()));
+    throw std::runtime_error(fmt::format("{}: not valid YAML: {}", source, e.what()));
   }
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw std::runtime_error(fmt::format("{}: config must be a mapping of field: value", path.string()));
+  if (!root.IsMap()) throw std::runtime_error(fmt::format("{}: config must be a mapping of field: value", source));
   for (const auto& kv : root) {
+    // A key that is itself a list or mapping ("[a]: 1") has no string form: refuse it before as<>() throws.
+    if (!kv.first.IsScalar()) throw std::runtime_error(fmt::format("{}: a field name is not a plain word", source));
     const auto key = kv.first.as<std::string>();
-    if (!kv.second.IsScalar()) throw std::runtime_error(fmt::format("{}: field '{}' must be a scalar", path.string(), key));
+    if (!kv.second.IsScalar()) throw std::runtime_error(fmt::format("{}: field '{}' must be a scalar", source, key));
     try {
       set(key, kv.second.as<std::string>());
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("{}: {}", path.string(), e.what()));
+      throw std::runtime_error(fmt::format("{}: {}", source, e.what()));
     }
   }
 }

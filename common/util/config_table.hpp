@@ -32,12 +32,14 @@ class ConfigTable {
   void add(std::string name, Target target, std::string help);
 
   // Sets one field from text; throws std::invalid_argument naming the field and value on an unknown
-  // name, a value that does not parse completely, or a non-finite float.
+  // name, a value that does not parse completely, a non-finite float, or a string that is not UTF-8.
   void set(std::string_view name, std::string_view value);
   // "key=value" (the CLI's --key=value form without the dashes).
   void set_assignment(std::string_view assignment);
   // A YAML (or JSON, which is YAML) mapping of field names to scalars; throws naming the file.
   void load_file(const std::filesystem::path& path);
+  // The same from text already in memory; std::runtime_error names `source`.
+  void load_text(std::string_view text, std::string_view source);
   // Every field from a JSON object as written by to_json(); unknown keys are errors.
   void load_json(const nlohmann::json& j, std::string_view source);
 

@@ -82,7 +82,8 @@ TEST_F(PubSub, PreallocatedTakesReuseSamplesAcrossManyMessagesOfDifferentSizes) 
   ASSERT_TRUE(writer.wait_for_readers(1, kWait));
   std::vector<wire::TrajectoryChunk> sent;
   for (std::uint64_t seq = 0; seq < 40; ++seq) {  // more than one take batch, shrinking and growing
-    sent.push_back(sample::sample_chunk("a0", seq, 1 + static_cast<std::uint32_t>(seq % 5), 2, 4 + 4 * (seq % 3)));
+    const auto s = static_cast<std::uint32_t>(seq);
+    sent.push_back(sample::sample_chunk("a0", seq, 1 + s % 5, 2, 4 + 4 * (s % 3)));
     writer.publish(sent.back());
   }
   EXPECT_EQ(take_at_least(reader, sent.size(), kWait), sent);

@@ -27,6 +27,7 @@ class Subprocess {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (std::string& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     const int rc = ::posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
@@ -74,7 +75,7 @@ class Subprocess {
     return std::nullopt;
   }
 
-  void kill(int signal) {
+  void kill(int signal) const {
     if (pid_ > 0) ::kill(pid_, signal);
   }
 

@@ -80,5 +80,33 @@ TEST(ConfigTable, LoadsYamlFilesAndNamesTheFileOnError) {
   std::filesystem::remove_all(dir);
 }
 
+// Fuzz finding (tests/data/fuzz/config/regressions/): a string field that is not UTF-8 was accepted, and
+// writing the config into a checkpoint (to_json().dump()) then threw nlohmann's type_error.
+TEST(ConfigTable, RejectsStringsThatAreNotUtf8SoTheJsonFormAlwaysSerialises) {
+  Demo d;
+  ConfigTable t = table_for(d);
+  for (const char* bad : {"ru\xee-7", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "abc\xe2\x82"}) {
+    EXPECT_THROW(t.set("name", bad), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(t.load_text("name: \"ru\xee-7\"\n", "bad.yaml"), std::runtime_error);
+  t.set("name", "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x97\xba");  // café € 🗺
+  EXPECT_EQ(d.name, "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x97\xba");
+  EXPECT_NO_THROW((void)t.to_json().dump());
+}
+
+TEST(ConfigTable, LoadsTextAndRefusesKeysThatAreNotPlainWords) {
+  Demo d;
+  ConfigTable t = table_for(d);
+  t.load_text("steps: 7\nname: from-text\n", "inline");
+  EXPECT_EQ(d.steps, 7);
+  EXPECT_EQ(d.name, "from-text");
+  try {
+    t.load_text("[steps]: 1\n", "inline.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("inline.yaml"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace surveyor
