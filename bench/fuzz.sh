@@ -10,8 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:?usage: bench/fuzz.sh SECONDS [TARGET...]}
 shift
-all_targets=(map_set ros_map image_import houseexpo config wire)
-[[ -f common/nn/io/safetensors.cpp ]] && all_targets+=(safetensors)  # in progress in common/nn
+all_targets=(map_set ros_map image_import houseexpo config wire safetensors)
 targets=("${@:-${all_targets[@]}}")
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds/loopback.xml"

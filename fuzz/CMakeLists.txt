@@ -4,12 +4,7 @@
 #    runs on every file under tests/data/fuzz/<target>/ (the seeds and every minimised crash input), so each
 #    finding stays a regression test in the normal and the sanitizer build.
 #  - With SURVEYOR_FUZZ (clang only): surveyor_fuzz_<target>, the libFuzzer binary bench/fuzz.sh runs.
-set(SURVEYOR_FUZZ_TARGETS map_set ros_map image_import houseexpo config wire)
-# The safetensors reader is in progress in common/nn (not yet committed): its target joins once it exists.
-# When it is committed, drop the condition and list safetensors above.
-if(EXISTS ${PROJECT_SOURCE_DIR}/common/nn/io/safetensors.cpp)
-  list(APPEND SURVEYOR_FUZZ_TARGETS safetensors)
-endif()
+set(SURVEYOR_FUZZ_TARGETS map_set ros_map image_import houseexpo config wire safetensors)
 set(surveyor_fuzz_libs_map_set surveyor_maps ZLIB::ZLIB)
 set(surveyor_fuzz_libs_ros_map surveyor_maps)
 set(surveyor_fuzz_libs_image_import surveyor_maps)
@@ -42,8 +37,5 @@ endforeach()
 # Regenerates the committed seeds: run from the source root, `surveyor_fuzz_make_seeds tests/data/fuzz`.
 add_executable(surveyor_fuzz_make_seeds EXCLUDE_FROM_ALL make_seeds.cpp)
 surveyor_target_defaults(surveyor_fuzz_make_seeds)
-target_link_libraries(surveyor_fuzz_make_seeds PRIVATE surveyor_maps surveyor_util surveyor_wire ZLIB::ZLIB)
-if("safetensors" IN_LIST SURVEYOR_FUZZ_TARGETS)
-  target_link_libraries(surveyor_fuzz_make_seeds PRIVATE surveyor_nn)
-  target_compile_definitions(surveyor_fuzz_make_seeds PRIVATE SURVEYOR_SEEDS_SAFETENSORS)
-endif()
+target_link_libraries(surveyor_fuzz_make_seeds PRIVATE surveyor_maps surveyor_util surveyor_wire surveyor_nn
+                                                     ZLIB::ZLIB)

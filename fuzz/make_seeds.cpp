@@ -19,12 +19,10 @@
 #include "common/maps/map_set.hpp"
 #include "common/maps/render.hpp"
 #include "common/maps/ros_map.hpp"
+#include "common/nn/io/safetensors.hpp"
 #include "common/util/atomic_file.hpp"
 #include "common/wire/topics.hpp"
 #include "tests/common/wire/sample_messages.hpp"
-#ifdef SURVEYOR_SEEDS_SAFETENSORS
-#include "common/nn/io/safetensors.hpp"
-#endif
 
 namespace {
 
@@ -137,8 +135,9 @@ void houseexpo_seeds(const fs::path& dir, const fs::path& source_root) {
 }
 
 void config_seeds(const fs::path& dir) {
-  write(dir / "yaml_all_types.yaml", "i: 64\ni64: -9000000000\nu64: 18000000000000000000\nf: 3e-4\nd: 0.99\n"
-                                     "b: false\ns: run-7\n");
+  write(dir / "yaml_all_types.yaml",
+        "i: 64\ni64: -9000000000\nu64: 18000000000000000000\nf: 3e-4\nd: 0.99\n"
+        "b: false\ns: run-7\n");
   write(dir / "json_all_types.json", R"({"i": 8, "i64": -1, "u64": 1, "f": 0.5, "d": 1e-8, "b": true, "s": "x"})");
   write(dir / "overrides.txt", "i=12\nb=yes\ns=name with spaces\n");
 }
@@ -178,7 +177,6 @@ void wire_seeds(const fs::path& dir) {
   cdr_seed<ActorStatusTopic>(dir / "actor_status.cdr", 5, testing::sample_actor_status("actor-1"));
 }
 
-#ifdef SURVEYOR_SEEDS_SAFETENSORS
 // A checkpoint-like file (F32 weights and biases, metadata), and one with other dtypes and a scalar.
 void safetensors_seeds(const fs::path& dir) {
   nn::SafetensorsWriter w;
@@ -196,13 +194,13 @@ void safetensors_seeds(const fs::path& dir) {
   m.add("step", nn::DType::kI64, {}, i64);
   write(dir / "mixed_dtypes.safetensors", m.serialize());
 }
-#endif
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: %s OUT_DIR   (run from the source root; OUT_DIR is usually tests/data/fuzz)\n", argv[0]);
+    std::fprintf(stderr, "usage: %s OUT_DIR   (run from the source root; OUT_DIR is usually tests/data/fuzz)\n",
+                 argv[0]);
     return 2;
   }
   try {
@@ -215,9 +213,7 @@ int main(int argc, char** argv) {
     houseexpo_seeds(out / "houseexpo/seeds", fs::current_path());
     config_seeds(out / "config/seeds");
     wire_seeds(out / "wire/seeds");
-#ifdef SURVEYOR_SEEDS_SAFETENSORS
     safetensors_seeds(out / "safetensors/seeds");
-#endif
     fs::remove_all(tmp);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "make_seeds: %s\n", e.what());
