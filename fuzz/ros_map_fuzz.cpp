@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto nul = std::find(input.begin(), input.end(), std::uint8_t{0});
   const std::string_view yaml_text = fuzz::as_text(input.first(static_cast<std::size_t>(nul - input.begin())));
   const std::string_view pgm_bytes =
-      nul == input.end() ? std::string_view() : fuzz::as_text(input.subspan(static_cast<std::size_t>(nul - input.begin()) + 1));
+      nul == input.end() ? std::string_view()
+                         : fuzz::as_text(input.subspan(static_cast<std::size_t>(nul - input.begin()) + 1));
 
   std::optional<maps::GrayImage> image;
   try {

@@ -11,8 +11,7 @@ namespace surveyor::dds {
 Entity::Entity(dds_entity_t handle, std::string_view what)
     : handle_(check_entity(handle, std::string("create ") + std::string(what))), what_(what) {}
 
-Entity::Entity(Entity&& other) noexcept
-    : handle_(std::exchange(other.handle_, 0)), what_(std::move(other.what_)) {}
+Entity::Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)), what_(std::move(other.what_)) {}
 
 Entity& Entity::operator=(Entity&& other) noexcept {
   if (this != &other) {

@@ -39,7 +39,7 @@ class Participant {
 
  private:
   dds_domainid_t domain_id_;
-  Entity domain_;       // only with an explicit config; declared first so it is deleted last
+  Entity domain_;  // only with an explicit config; declared first so it is deleted last
   Entity participant_;
 };
 

@@ -37,8 +37,8 @@ inline constexpr std::chrono::milliseconds kLivelinessLease{2000};
 [[nodiscard]] Qos weights_qos();
 
 struct TrajectoryLimits {
-  std::int32_t max_samples = 64;              // chunks buffered in the learner's reader, all actors together
-  std::int32_t max_samples_per_actor = 16;    // so one fast actor cannot fill the buffer alone
+  std::int32_t max_samples = 64;                      // chunks buffered in the learner's reader, all actors together
+  std::int32_t max_samples_per_actor = 16;            // so one fast actor cannot fill the buffer alone
   std::chrono::milliseconds max_blocking_time{1000};  // a writer's publish() waits at most this for room
 };
 

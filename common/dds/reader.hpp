@@ -33,7 +33,7 @@ enum class TakeMode { kLoan, kPreallocated };
 template <class Message>
 struct Received {
   Message message;
-  dds_time_t source_timestamp = 0;              // writer's clock at dds_write, ns since the epoch
+  dds_time_t source_timestamp = 0;               // writer's clock at dds_write, ns since the epoch
   dds_instance_handle_t publication_handle = 0;  // which writer sent it
 };
 
@@ -58,9 +58,8 @@ class Reader {
   // Everything available now (up to `max` messages), oldest first per writer.
   [[nodiscard]] std::vector<Message> take_all(std::size_t max = kTakeAll) {
     std::vector<Message> out;
-    take_batches(max, [&](const void* sample, const dds_sample_info_t&) {
-      Binding::decode(sample, out.emplace_back());
-    });
+    take_batches(max,
+                 [&](const void* sample, const dds_sample_info_t&) { Binding::decode(sample, out.emplace_back()); });
     return out;
   }
 
@@ -109,8 +108,9 @@ class Reader {
   // Blocks until `holds(*this)` is true, re-checking whenever the matched or liveliness status changes.
   template <class Predicate>
   [[nodiscard]] bool wait_for_writers(Predicate holds, std::chrono::nanoseconds timeout) const {
-    return wait_for_status(reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_LIVELINESS_CHANGED_STATUS,
-                           [&] { return holds(*this); }, timeout);
+    return wait_for_status(
+        reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_LIVELINESS_CHANGED_STATUS, [&] { return holds(*this); },
+        timeout);
   }
 
   // For a caller's own WaitSet: triggered while samples are available.

@@ -34,8 +34,8 @@ void WaitSet::detach(dds_entity_t condition) {
 std::vector<dds_attach_t> WaitSet::wait(std::chrono::nanoseconds timeout) {
   const std::size_t capacity = std::max<std::size_t>(attached_, 1);
   std::vector<dds_attach_t> fired(capacity);
-  const dds_return_t n = check(dds_waitset_wait(waitset_.get(), fired.data(), fired.size(), to_dds(timeout)),
-                               "waitset wait");
+  const dds_return_t n =
+      check(dds_waitset_wait(waitset_.get(), fired.data(), fired.size(), to_dds(timeout)), "waitset wait");
   fired.resize(std::min<std::size_t>(static_cast<std::size_t>(n), capacity));
   return fired;
 }

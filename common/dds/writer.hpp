@@ -59,8 +59,8 @@ class Writer {
 
   // Blocks until at least `count` readers match, or `timeout` passes (-> false).
   [[nodiscard]] bool wait_for_readers(std::uint32_t count, std::chrono::nanoseconds timeout) const {
-    return wait_for_status(writer_.get(), DDS_PUBLICATION_MATCHED_STATUS,
-                           [&] { return matched_readers() >= count; }, timeout);
+    return wait_for_status(
+        writer_.get(), DDS_PUBLICATION_MATCHED_STATUS, [&] { return matched_readers() >= count; }, timeout);
   }
 
   // Blocks until every matched reader acknowledged everything written so far (-> true) or timeout.

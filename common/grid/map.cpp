@@ -21,9 +21,7 @@ int Map::wall_cells() const {
 }
 
 void validate_map(const Map& map, std::string_view source) {
-  auto fail = [&](const std::string& what) {
-    throw std::runtime_error(fmt::format("{}: {}", source, what));
-  };
+  auto fail = [&](const std::string& what) { throw std::runtime_error(fmt::format("{}: {}", source, what)); };
   if (map.width <= 0 || map.height <= 0 || map.width > kMaxMapSide || map.height > kMaxMapSide) {
     fail(fmt::format("map size {}x{} is outside 1..{}", map.width, map.height, kMaxMapSide));
   }
@@ -36,7 +34,7 @@ void validate_map(const Map& map, std::string_view source) {
     if (map.obstacle[i] > 1 || map.building[i] > 1) fail(fmt::format("cell {} holds a value other than 0/1", i));
     if (map.building[i] == 0 && map.obstacle[i] == 0) {
       fail(fmt::format("cell ({}, {}) is free but outside the building", i % static_cast<std::size_t>(map.width),
-                      i / static_cast<std::size_t>(map.width)));
+                       i / static_cast<std::size_t>(map.width)));
     }
     any_free = any_free || map.obstacle[i] == 0;
   }
@@ -67,7 +65,8 @@ bool all_free_cells_reachable(const Map& map) {
       stack.push_back(n);
     }
   }
-  const auto free_cells = static_cast<std::size_t>(std::count(map.obstacle.begin(), map.obstacle.end(), std::uint8_t{0}));
+  const auto free_cells =
+      static_cast<std::size_t>(std::count(map.obstacle.begin(), map.obstacle.end(), std::uint8_t{0}));
   return reached == free_cells;
 }
 

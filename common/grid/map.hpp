@@ -20,12 +20,12 @@ struct Cell {
 };
 
 struct Map {
-  std::string name;               // free-form label, e.g. "d1-seed7-00042" or the source file
-  int width = 0;                  // columns
-  int height = 0;                 // rows
+  std::string name;                    // free-form label, e.g. "d1-seed7-00042" or the source file
+  int width = 0;                       // columns
+  int height = 0;                      // rows
   std::vector<std::uint8_t> obstacle;  // [height * width], 1 = obstacle
   std::vector<std::uint8_t> building;  // [height * width], 1 = inside the outer boundary
-  Cell start;                     // the agent's start cell (free, inside the building)
+  Cell start;                          // the agent's start cell (free, inside the building)
 
   [[nodiscard]] int index(int x, int y) const { return y * width + x; }
   [[nodiscard]] bool in_bounds(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }

@@ -60,8 +60,8 @@ class ByteReader {
  private:
   void need(std::size_t n) const {
     if (remaining() < n) {
-      throw std::runtime_error(fmt::format("{}: data ends early in {} (needs {} more bytes, {} left)", source_,
-                                           context_, n, remaining()));
+      throw std::runtime_error(
+          fmt::format("{}: data ends early in {} (needs {} more bytes, {} left)", source_, context_, n, remaining()));
     }
   }
   std::uint64_t le(int n) {

@@ -91,8 +91,8 @@ Map generate_d1(Rng& rng, std::string name) {
   }
 
   // Spend the rest of the wall budget on front/back splits, each taking the budget closer to its target.
-  const int budget = static_cast<int>(std::lround(
-      kInteriorWidth * kInteriorHeight * (kWallFractionMean + kWallFractionStd * rng.normal())));
+  const int budget = static_cast<int>(
+      std::lround(kInteriorWidth * kInteriorHeight * (kWallFractionMean + kWallFractionStd * rng.normal())));
   std::vector<int> order(rooms.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   shuffle(order, rng);

@@ -19,9 +19,9 @@ constexpr double kMinSize = 400.0;  // below this a building is a cupboard
 constexpr double kMaxSize = 9000.0;
 constexpr double kWallFractionMean = 0.039;
 constexpr double kWallFractionStd = 0.021;
-constexpr int kMinWing = 4;   // cells; thinner wings are dropped
-constexpr int kMinRoom = 5;   // free cells on each side of a partition
-constexpr int kMinRun = 4;    // shorter wall runs (in notches of the outline) are left open
+constexpr int kMinWing = 4;  // cells; thinner wings are dropped
+constexpr int kMinRoom = 5;  // free cells on each side of a partition
+constexpr int kMinRun = 4;   // shorter wall runs (in notches of the outline) are left open
 
 struct Box {  // a rectangle in building-relative units before scaling
   double x0, y0, x1, y1;
@@ -85,8 +85,8 @@ std::vector<Box> random_outline(Rng& rng) {
     shuffle(edges, rng);
     const int n = rng.uniform(2, 3);
     for (int k = 0; k < n; ++k) {
-      boxes.push_back(wing(main, edges[static_cast<std::size_t>(k)], uniform(rng, 0.25, 0.6),
-                           rng.uniform01(), uniform(rng, 0.25, 0.7)));
+      boxes.push_back(wing(main, edges[static_cast<std::size_t>(k)], uniform(rng, 0.25, 0.6), rng.uniform01(),
+                           uniform(rng, 0.25, 0.7)));
     }
   }
   return boxes;
@@ -113,7 +113,8 @@ Canvas draw_outline(const std::vector<Box>& boxes, double size) {
     max_y = std::max(max_y, r.y1);
   }
   Canvas canvas(max_x - min_x + 3, max_y - min_y + 3);
-  for (const Rect& r : rects) canvas.add_building(Rect{r.x0 - min_x + 1, r.y0 - min_y + 1, r.x1 - min_x + 1, r.y1 - min_y + 1});
+  for (const Rect& r : rects)
+    canvas.add_building(Rect{r.x0 - min_x + 1, r.y0 - min_y + 1, r.x1 - min_x + 1, r.y1 - min_y + 1});
   return canvas;
 }
 
@@ -200,8 +201,8 @@ void spend_budget(Canvas& canvas, std::vector<Rect>& regions, int budget, Rng& r
 Map generate_d2(Rng& rng, std::string name) {
   const double size = std::clamp(lognormal(rng, kSizeMean, kSizeStd), kMinSize, kMaxSize);
   Canvas canvas = draw_outline(random_outline(rng), size);
-  const int budget = static_cast<int>(std::lround(canvas.building_cells() *
-                                                   lognormal(rng, kWallFractionMean, kWallFractionStd)));
+  const int budget =
+      static_cast<int>(std::lround(canvas.building_cells() * lognormal(rng, kWallFractionMean, kWallFractionStd)));
   std::vector<Rect> regions{Rect{1, 1, canvas.width() - 2, canvas.height() - 2}};
 
   // Corridor plans: two parallel walls along the longer side, doors from the rooms on both sides.

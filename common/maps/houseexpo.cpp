@@ -23,7 +23,8 @@ Point point_of(const nlohmann::json& j, const std::string& source, const std::st
     throw std::runtime_error(fmt::format("{}: {} is not an [x, y] pair of numbers", source, what));
   }
   const Point p{j[0].get<double>(), j[1].get<double>()};
-  if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw std::runtime_error(fmt::format("{}: {} is not finite", source, what));
+  if (!std::isfinite(p.x) || !std::isfinite(p.y))
+    throw std::runtime_error(fmt::format("{}: {} is not finite", source, what));
   return p;
 }
 
@@ -61,7 +62,8 @@ Map parse_houseexpo(std::string_view json, double resolution, std::string name, 
     throw std::runtime_error(fmt::format("{}: 'verts' must be an array of at least 3 [x, y] points", source));
   }
   std::vector<Point> poly;
-  for (std::size_t i = 0; i < verts.size(); ++i) poly.push_back(point_of(verts[i], source, fmt::format("verts[{}]", i)));
+  for (std::size_t i = 0; i < verts.size(); ++i)
+    poly.push_back(point_of(verts[i], source, fmt::format("verts[{}]", i)));
 
   Point lo = poly[0], hi = poly[0];
   auto widen = [&](Point p) {
@@ -90,7 +92,8 @@ Map parse_houseexpo(std::string_view json, double resolution, std::string name, 
   for (int y = 0; y < occ.height; ++y) {
     for (int x = 0; x < occ.width; ++x) {
       const Point centre{lo.x + (x - kMargin + 0.5) * resolution, lo.y + (y - kMargin + 0.5) * resolution};
-      occ.cells[static_cast<std::size_t>(y * occ.width + x)] = inside(poly, centre) ? CellClass::kFree : CellClass::kWall;
+      occ.cells[static_cast<std::size_t>(y * occ.width + x)] =
+          inside(poly, centre) ? CellClass::kFree : CellClass::kWall;
     }
   }
   if (root.contains("id") && root["id"].is_string()) name = root["id"].get<std::string>();

@@ -25,8 +25,8 @@ Occupancy downscale_pixels(const PixelClasses& px, int k, const std::string& sou
   occ.width = (px.width + k - 1) / k;
   occ.height = (px.height + k - 1) / k;
   if (occ.width > kMaxMapSide || occ.height > kMaxMapSide) {
-    throw std::runtime_error(fmt::format("{}: {}x{} cells exceed {} per side; downscale more", source, occ.width,
-                                         occ.height, kMaxMapSide));
+    throw std::runtime_error(
+        fmt::format("{}: {}x{} cells exceed {} per side; downscale more", source, occ.width, occ.height, kMaxMapSide));
   }
   occ.cells.resize(static_cast<std::size_t>(occ.width) * static_cast<std::size_t>(occ.height));
   long long start_x = 0, start_y = 0, start_n = 0;
@@ -45,8 +45,9 @@ Occupancy downscale_pixels(const PixelClasses& px, int k, const std::string& sou
         }
       }
       const int total = counts[0] + counts[1] + counts[2];
-      const CellClass c = 2 * counts[0] >= total                       ? CellClass::kFree
-                          : counts[1] >= counts[2] ? CellClass::kWall : CellClass::kOutside;
+      const CellClass c = 2 * counts[0] >= total   ? CellClass::kFree
+                          : counts[1] >= counts[2] ? CellClass::kWall
+                                                   : CellClass::kOutside;
       occ.cells[static_cast<std::size_t>(cy * occ.width + cx)] = c;
     }
   }

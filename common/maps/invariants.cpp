@@ -30,7 +30,8 @@ std::string invariant_violation(const Map& map) {
   } catch (const std::runtime_error& e) {
     return e.what();
   }
-  if (!all_free_cells_reachable(map)) return fmt::format("{}: some free cells are unreachable from the start", map.name);
+  if (!all_free_cells_reachable(map))
+    return fmt::format("{}: some free cells are unreachable from the start", map.name);
   if (!every_wall_seeable(map)) return fmt::format("{}: a wall cell has no free 4-neighbour", map.name);
   return {};
 }

@@ -78,8 +78,8 @@ MapSet read_map_set(const std::filesystem::path& path) {
 MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source) {
   const std::uint8_t* bytes = file.data();
   if (file.size() < kHeaderBytes) {
-    throw std::runtime_error(fmt::format("{}: truncated map-set file: {} bytes, the header alone is {}", source,
-                                         file.size(), kHeaderBytes));
+    throw std::runtime_error(
+        fmt::format("{}: truncated map-set file: {} bytes, the header alone is {}", source, file.size(), kHeaderBytes));
   }
   if (std::memcmp(bytes, kMagic.data(), kMagic.size()) != 0) {
     throw std::runtime_error(fmt::format("{}: not a Surveyor map-set file (bad magic)", source));
@@ -90,12 +90,13 @@ MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& sour
   const std::uint64_t payload_bytes = header.u64();
   const std::uint64_t compressed_bytes = header.u64();
   if (version != kMapSetVersion) {
-    throw std::runtime_error(fmt::format("{}: map-set version {} is not supported (expected {})", source, version,
-                                         kMapSetVersion));
+    throw std::runtime_error(
+        fmt::format("{}: map-set version {} is not supported (expected {})", source, version, kMapSetVersion));
   }
   if (compressed_bytes != file.size() - kHeaderBytes) {
     throw std::runtime_error(fmt::format("{}: {} map-set file: header promises {} compressed bytes, file holds {}",
-                                         source, compressed_bytes > file.size() - kHeaderBytes ? "truncated" : "oversized",
+                                         source,
+                                         compressed_bytes > file.size() - kHeaderBytes ? "truncated" : "oversized",
                                          compressed_bytes, file.size() - kHeaderBytes));
   }
   if (payload_bytes > kMaxPayloadBytes || payload_bytes > compressed_bytes * kMaxExpansion + 64) {
@@ -106,8 +107,8 @@ MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& sour
   uLongf out_len = static_cast<uLongf>(payload.size());
   const int rc = uncompress(payload.data(), &out_len, bytes + kHeaderBytes, static_cast<uLong>(compressed_bytes));
   if (rc != Z_OK || out_len != payload.size()) {
-    throw std::runtime_error(fmt::format("{}: corrupt compressed data ({})", source,
-                                         rc == Z_OK ? "wrong length" : zError(rc)));
+    throw std::runtime_error(
+        fmt::format("{}: corrupt compressed data ({})", source, rc == Z_OK ? "wrong length" : zError(rc)));
   }
   if (crc_of(payload) != crc) {
     throw std::runtime_error(fmt::format("{}: checksum mismatch: the map data is corrupt", source));
@@ -120,8 +121,8 @@ MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& sour
   set.source = in.str32();
   const std::uint32_t count = in.u32();
   if (count > in.remaining() / kMinMapRecordBytes) {
-    throw std::runtime_error(fmt::format("{}: header claims {} maps but holds only {} bytes", source, count,
-                                         in.remaining()));
+    throw std::runtime_error(
+        fmt::format("{}: header claims {} maps but holds only {} bytes", source, count, in.remaining()));
   }
   set.maps.reserve(count);
   for (std::uint32_t i = 0; i < count; ++i) set.maps.push_back(read_map(in, source, i));

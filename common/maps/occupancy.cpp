@@ -71,7 +71,8 @@ Cell default_start(const std::vector<int>& label, int count, int width) {
 
 Map building_from_occupancy(const Occupancy& occ, std::string name, const std::string& source) {
   if (occ.width < 1 || occ.height < 1 || occ.width > kMaxMapSide || occ.height > kMaxMapSide) {
-    throw std::runtime_error(fmt::format("{}: map size {}x{} is outside 1..{}", source, occ.width, occ.height, kMaxMapSide));
+    throw std::runtime_error(
+        fmt::format("{}: map size {}x{} is outside 1..{}", source, occ.width, occ.height, kMaxMapSide));
   }
   const auto n = static_cast<std::size_t>(occ.width) * static_cast<std::size_t>(occ.height);
   if (occ.cells.size() != n) throw std::logic_error("building_from_occupancy: cell count does not match the size");
@@ -85,8 +86,8 @@ Map building_from_occupancy(const Occupancy& occ, std::string name, const std::s
   if (occ.start) {
     start = *occ.start;
     if (start.x < 0 || start.y < 0 || start.x >= occ.width || start.y >= occ.height) {
-      throw std::runtime_error(fmt::format("{}: start ({}, {}) is outside the {}x{} grid", source, start.x, start.y,
-                                           occ.width, occ.height));
+      throw std::runtime_error(
+          fmt::format("{}: start ({}, {}) is outside the {}x{} grid", source, start.x, start.y, occ.width, occ.height));
     }
     const CellClass c = occ.cells[static_cast<std::size_t>(start.y * occ.width + start.x)];
     if (c != CellClass::kFree) {

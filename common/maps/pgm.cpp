@@ -42,8 +42,9 @@ class PgmScanner {
       v = v * 10 + (data_[pos_] - '0');
       ++pos_;
     }
-    if (pos_ == begin) fail(pos_ >= data_.size() ? fmt::format("file ends before the {}", what)
-                                                 : fmt::format("{} is not a number", what));
+    if (pos_ == begin)
+      fail(pos_ >= data_.size() ? fmt::format("file ends before the {}", what)
+                                : fmt::format("{} is not a number", what));
     if (v < lo || v > hi) fail(fmt::format("{} {} is outside {}..{}", what, v, lo, hi));
     return static_cast<int>(v);
   }
@@ -95,7 +96,8 @@ GrayImage parse_pgm(std::string_view data, std::string_view source) {
   }
   in.skip_space();  // a trailing newline is common; anything else means the header lied about the size
   if (in.pos_ != data.size()) {
-    in.fail(fmt::format("{} unexpected bytes after the {}x{} pixels", data.size() - in.pos_, image.width, image.height));
+    in.fail(
+        fmt::format("{} unexpected bytes after the {}x{} pixels", data.size() - in.pos_, image.width, image.height));
   }
   return image;
 }

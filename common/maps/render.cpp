@@ -29,7 +29,8 @@ void fill_cell(RgbImage& image, Cell cell, int scale, std::array<std::uint8_t, 3
   for (int py = cell.y * scale; py < (cell.y + 1) * scale; ++py) {
     for (int px = cell.x * scale; px < (cell.x + 1) * scale; ++px) {
       if (px < 0 || py < 0 || px >= image.width || py >= image.height) continue;
-      const auto i = (static_cast<std::size_t>(py) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(px)) * 3;
+      const auto i =
+          (static_cast<std::size_t>(py) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(px)) * 3;
       image.rgb[i] = colour[0];
       image.rgb[i + 1] = colour[1];
       image.rgb[i + 2] = colour[2];
@@ -40,13 +41,14 @@ void fill_cell(RgbImage& image, Cell cell, int scale, std::array<std::uint8_t, 3
 void write_png(const RgbImage& image, const std::filesystem::path& path) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
-    throw std::invalid_argument(fmt::format("write_png: {}x{} image with {} bytes", image.width, image.height,
-                                            image.rgb.size()));
+    throw std::invalid_argument(
+        fmt::format("write_png: {}x{} image with {} bytes", image.width, image.height, image.rgb.size()));
   }
   cv::Mat bgr(image.height, image.width, CV_8UC3);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
-      const auto i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
+      const auto i =
+          (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
       bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(image.rgb[i + 2], image.rgb[i + 1], image.rgb[i]);
     }
   }
@@ -87,7 +89,8 @@ RgbImage decode_rgb_image(std::span<const std::uint8_t> encoded, const std::stri
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-      const auto i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
+      const auto i =
+          (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) * 3;
       image.rgb[i] = p[2];
       image.rgb[i + 1] = p[1];
       image.rgb[i + 2] = p[0];

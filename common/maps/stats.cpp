@@ -40,8 +40,8 @@ bool inside_hull(const std::vector<Point>& hull, const Point& p) {
   if (hull.size() < 3) {  // a point or a segment: inside means on it
     const Point& a = hull.front();
     const Point& b = hull.back();
-    return cross(a, b, p) == 0 && p.x >= std::min(a.x, b.x) && p.x <= std::max(a.x, b.x) &&
-           p.y >= std::min(a.y, b.y) && p.y <= std::max(a.y, b.y);
+    return cross(a, b, p) == 0 && p.x >= std::min(a.x, b.x) && p.x <= std::max(a.x, b.x) && p.y >= std::min(a.y, b.y) &&
+           p.y <= std::max(a.y, b.y);
   }
   for (std::size_t i = 0; i < hull.size(); ++i) {
     if (cross(hull[i], hull[(i + 1) % hull.size()], p) < 0) return false;
@@ -135,10 +135,17 @@ std::string format_stats_table(const MapSetStats& s, const std::string& title) {
 
 std::string format_stats_json(const MapSetStats& s, const std::string& title) {
   const nlohmann::json j = {
-      {"file", title},         {"kind", s.kind},           {"seed", s.seed},
-      {"source", s.source},    {"maps", s.maps},           {"convex", s.convex},
-      {"concave", s.concave},  {"size_mean", s.size_mean}, {"size_std", s.size_std},
-      {"walls_mean", s.walls_mean}, {"walls_std", s.walls_std},
+      {"file", title},
+      {"kind", s.kind},
+      {"seed", s.seed},
+      {"source", s.source},
+      {"maps", s.maps},
+      {"convex", s.convex},
+      {"concave", s.concave},
+      {"size_mean", s.size_mean},
+      {"size_std", s.size_std},
+      {"walls_mean", s.walls_mean},
+      {"walls_std", s.walls_std},
   };
   return j.dump(2) + "\n";
 }

@@ -23,7 +23,7 @@ struct MapSetStats {
   int maps = 0;
   int convex = 0;
   int concave = 0;
-  double size_mean = 0.0;   // building cells
+  double size_mean = 0.0;  // building cells
   double size_std = 0.0;
   double walls_mean = 0.0;  // wall fraction in [0, 1]
   double walls_std = 0.0;

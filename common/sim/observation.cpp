@@ -56,7 +56,9 @@ void pool(const std::uint8_t* src, int window, int factor, Pooling pooling, std:
       const std::uint8_t* row = src + static_cast<std::ptrdiff_t>(oy * factor + dy) * window;
       if (pooling == Pooling::kMax) {
         for (int ox = 0; ox < out; ++ox) {
-          for (int dx = 0; dx < factor; ++dx) acc[static_cast<std::size_t>(ox)] = std::max<unsigned>(acc[static_cast<std::size_t>(ox)], row[ox * factor + dx]);
+          for (int dx = 0; dx < factor; ++dx)
+            acc[static_cast<std::size_t>(ox)] =
+                std::max<unsigned>(acc[static_cast<std::size_t>(ox)], row[ox * factor + dx]);
         }
       } else {
         for (int ox = 0; ox < out; ++ox) {
@@ -68,7 +70,8 @@ void pool(const std::uint8_t* src, int window, int factor, Pooling pooling, std:
     if (pooling == Pooling::kMax) {
       for (int ox = 0; ox < out; ++ox) o[ox] = static_cast<std::uint8_t>(acc[static_cast<std::size_t>(ox)]);
     } else {
-      for (int ox = 0; ox < out; ++ox) o[ox] = static_cast<std::uint8_t>((acc[static_cast<std::size_t>(ox)] + area / 2) / area);
+      for (int ox = 0; ox < out; ++ox)
+        o[ox] = static_cast<std::uint8_t>((acc[static_cast<std::size_t>(ox)] + area / 2) / area);
     }
   }
 }
@@ -77,7 +80,8 @@ void pool(const std::uint8_t* src, int window, int factor, Pooling pooling, std:
 
 void validate_observation_config(const ObservationConfig& config) {
   if (config.window < 2 || config.window > 1024 || config.window % 2 != 0) {
-    throw std::invalid_argument(fmt::format("observation config: window = {} must be even and in 2..1024", config.window));
+    throw std::invalid_argument(
+        fmt::format("observation config: window = {} must be even and in 2..1024", config.window));
   }
   if (config.output < 1 || config.output > config.window || config.window % config.output != 0) {
     throw std::invalid_argument(
@@ -98,7 +102,8 @@ void encode_observation(const KnowledgeMap& knowledge, Cell agent, const Observa
   const int window = config.window;
   const int factor = config.factor();
   if (out.size() != static_cast<std::size_t>(config.pixels())) {
-    throw std::invalid_argument(fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.pixels()));
+    throw std::invalid_argument(
+        fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.pixels()));
   }
   const int x0 = agent.x - window / 2;
   const int y0 = agent.y - window / 2;

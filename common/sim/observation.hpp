@@ -24,8 +24,8 @@ namespace surveyor::sim {
 enum class Pooling : std::uint8_t { kMax, kMean };
 
 struct ObservationConfig {
-  int window = 128;               // side of the agent-centred crop, in cells (even)
-  int output = 64;                // side of the image handed to the network; window / output is integer
+  int window = 128;  // side of the agent-centred crop, in cells (even)
+  int output = 64;   // side of the image handed to the network; window / output is integer
   Pooling pooling = Pooling::kMax;
 
   [[nodiscard]] int factor() const { return window / output; }

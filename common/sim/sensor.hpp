@@ -34,12 +34,16 @@ class RayTable {
   [[nodiscard]] int num_rays() const { return static_cast<int>(ray_begin_.size()) - 1; }
   [[nodiscard]] const SensorConfig& config() const { return config_; }
   // Offsets of ray r, nearest first.
-  [[nodiscard]] const CellOffset* ray_begin(int r) const { return offsets_.data() + ray_begin_[static_cast<std::size_t>(r)]; }
-  [[nodiscard]] const CellOffset* ray_end(int r) const { return offsets_.data() + ray_begin_[static_cast<std::size_t>(r) + 1]; }
+  [[nodiscard]] const CellOffset* ray_begin(int r) const {
+    return offsets_.data() + ray_begin_[static_cast<std::size_t>(r)];
+  }
+  [[nodiscard]] const CellOffset* ray_end(int r) const {
+    return offsets_.data() + ray_begin_[static_cast<std::size_t>(r) + 1];
+  }
 
  private:
   SensorConfig config_;
-  std::vector<CellOffset> offsets_;  // all rays back to back
+  std::vector<CellOffset> offsets_;       // all rays back to back
   std::vector<std::uint32_t> ray_begin_;  // [num_rays + 1] start index of each ray in offsets_
 };
 

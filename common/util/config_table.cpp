@@ -1,8 +1,8 @@
 #include "common/util/config_table.hpp"
 
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -23,7 +23,8 @@ T parse_number(std::string_view name, std::string_view text) {
                                             std::is_floating_point_v<T> ? "number" : "integer"));
   }
   if constexpr (std::is_floating_point_v<T>) {
-    if (!std::isfinite(value)) throw std::invalid_argument(fmt::format("config field '{}': '{}' is not finite", name, text));
+    if (!std::isfinite(value))
+      throw std::invalid_argument(fmt::format("config field '{}': '{}' is not finite", name, text));
   }
   return value;
 }

@@ -44,8 +44,8 @@ class ConfigTable {
   void load_json(const nlohmann::json& j, std::string_view source);
 
   [[nodiscard]] nlohmann::json to_json() const;
-  [[nodiscard]] std::string help() const;           // "name (default): help" lines
-  [[nodiscard]] std::string describe() const;       // "name = value" lines for the startup log
+  [[nodiscard]] std::string help() const;      // "name (default): help" lines
+  [[nodiscard]] std::string describe() const;  // "name = value" lines for the startup log
   [[nodiscard]] const std::vector<Field>& fields() const { return fields_; }
 
  private:

@@ -58,8 +58,8 @@ EncodedObservations encode_observations(std::span<const std::uint8_t> cells, Obs
     const std::size_t full = cells.size() / 4;
     for (std::size_t i = 0; i < full; ++i) {
       const std::uint8_t* c = cells.data() + 4 * i;
-      out.bytes[i] = static_cast<std::uint8_t>(kCodeOf[c[0]] | (kCodeOf[c[1]] << 2) | (kCodeOf[c[2]] << 4) |
-                                               (kCodeOf[c[3]] << 6));
+      out.bytes[i] =
+          static_cast<std::uint8_t>(kCodeOf[c[0]] | (kCodeOf[c[1]] << 2) | (kCodeOf[c[2]] << 4) | (kCodeOf[c[3]] << 6));
     }
     for (std::size_t j = 4 * full; j < cells.size(); ++j) {
       out.bytes[full] = static_cast<std::uint8_t>(out.bytes[full] | (kCodeOf[cells[j]] << (2 * (j % 4))));

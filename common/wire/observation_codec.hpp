@@ -37,7 +37,6 @@ struct EncodedObservations {
 void decode_observations(ObservationEncoding encoding, std::span<const std::uint8_t> bytes,
                          std::span<std::uint8_t> out);
 [[nodiscard]] std::vector<std::uint8_t> decode_observations(ObservationEncoding encoding,
-                                                            std::span<const std::uint8_t> bytes,
-                                                            std::size_t cells);
+                                                            std::span<const std::uint8_t> bytes, std::size_t cells);
 
 }  // namespace surveyor::wire

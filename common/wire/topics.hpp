@@ -15,16 +15,16 @@ namespace surveyor::wire {
 // Called with a fully encoded C sample; returns the dds_write (or similar) result code.
 using SampleVisitor = dds_return_t (*)(const void* sample, void* context);
 
-#define SURVEYOR_WIRE_TOPIC(Binding, MessageType, topic_name)                          \
-  struct Binding {                                                                    \
-    using Message = MessageType;                                                      \
-    static constexpr const char* kName = topic_name;                                  \
-    static const dds_topic_descriptor_t& descriptor();                                \
-    /* Throws std::length_error if a field exceeds a DDS sequence (2^32 - 1), */      \
-    /* std::invalid_argument for an enum value the IDL does not define.       */      \
+#define SURVEYOR_WIRE_TOPIC(Binding, MessageType, topic_name)                               \
+  struct Binding {                                                                          \
+    using Message = MessageType;                                                            \
+    static constexpr const char* kName = topic_name;                                        \
+    static const dds_topic_descriptor_t& descriptor();                                      \
+    /* Throws std::length_error if a field exceeds a DDS sequence (2^32 - 1), */            \
+    /* std::invalid_argument for an enum value the IDL does not define.       */            \
     static dds_return_t encode(const Message& message, SampleVisitor visit, void* context); \
-    /* `out` keeps its capacity: decoding into a reused message does not allocate. */ \
-    static void decode(const void* sample, Message& out);                             \
+    /* `out` keeps its capacity: decoding into a reused message does not allocate. */       \
+    static void decode(const void* sample, Message& out);                                   \
   }
 
 SURVEYOR_WIRE_TOPIC(WeightsTopic, PolicyWeights, "surveyor_PolicyWeights");

@@ -23,15 +23,15 @@ Validation check_id(std::string_view id, const char* field) {
 
 Validation check_length(std::size_t actual, std::size_t expected, const char* field) {
   if (actual == expected) return std::nullopt;
-  return error(RejectReason::kWrongLength,
-               std::string(field) + " has " + std::to_string(actual) + " elements, expected " + std::to_string(expected));
+  return error(RejectReason::kWrongLength, std::string(field) + " has " + std::to_string(actual) +
+                                               " elements, expected " + std::to_string(expected));
 }
 
 Validation check_finite(std::span<const float> values, const char* field) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      return error(RejectReason::kNonFinite, std::string(field) + "[" + std::to_string(i) + "] is " +
-                                                 std::to_string(values[i]));
+      return error(RejectReason::kNonFinite,
+                   std::string(field) + "[" + std::to_string(i) + "] is " + std::to_string(values[i]));
     }
   }
   return std::nullopt;
@@ -74,17 +74,17 @@ std::string_view to_string(RejectReason reason) {
 Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   if (auto e = check_id(c.actor_id, "actor_id")) return e;
   if (c.num_steps == 0 || c.num_envs == 0) {
-    return error(RejectReason::kBadShape, "num_steps x num_envs is " + std::to_string(c.num_steps) + " x " +
-                                              std::to_string(c.num_envs));
+    return error(RejectReason::kBadShape,
+                 "num_steps x num_envs is " + std::to_string(c.num_steps) + " x " + std::to_string(c.num_envs));
   }
   if (c.num_steps > limits.max_steps || c.num_envs > limits.max_envs) {
-    return error(RejectReason::kOversized, "num_steps x num_envs " + std::to_string(c.num_steps) + " x " +
-                                               std::to_string(c.num_envs) + " exceeds " +
-                                               std::to_string(limits.max_steps) + " x " + std::to_string(limits.max_envs));
+    return error(RejectReason::kOversized,
+                 "num_steps x num_envs " + std::to_string(c.num_steps) + " x " + std::to_string(c.num_envs) +
+                     " exceeds " + std::to_string(limits.max_steps) + " x " + std::to_string(limits.max_envs));
   }
   if (const std::size_t bytes = payload_bytes(c); bytes > limits.max_payload_bytes) {
-    return error(RejectReason::kOversized, "payload " + std::to_string(bytes) + " bytes exceeds " +
-                                               std::to_string(limits.max_payload_bytes));
+    return error(RejectReason::kOversized,
+                 "payload " + std::to_string(bytes) + " bytes exceeds " + std::to_string(limits.max_payload_bytes));
   }
   if (c.episodes.size() > limits.max_episodes) {
     return error(RejectReason::kOversized, std::to_string(c.episodes.size()) + " episodes");
@@ -98,10 +98,12 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   // T*N*C*H*W of four uint32 fields can overflow size_t: bound it in long double before observation_cells().
   const long double cells = static_cast<long double>(c.transitions()) * c.obs_channels * c.obs_height * c.obs_width;
   if (cells > static_cast<long double>(limits.max_payload_bytes) * 4) {
-    return error(RejectReason::kOversized, "observation shape declares " + std::to_string(static_cast<double>(cells)) + " cells");
+    return error(RejectReason::kOversized,
+                 "observation shape declares " + std::to_string(static_cast<double>(cells)) + " cells");
   }
   const std::size_t n = c.transitions();
-  if (auto e = check_length(c.observations.size(), encoded_size(c.obs_encoding, c.observation_cells()), "observations")) return e;
+  if (auto e = check_length(c.observations.size(), encoded_size(c.obs_encoding, c.observation_cells()), "observations"))
+    return e;
   if (auto e = check_length(c.actions.size(), n, "actions")) return e;
   if (auto e = check_length(c.log_probs.size(), n, "log_probs")) return e;
   if (auto e = check_length(c.values.size(), n, "values")) return e;
@@ -122,7 +124,8 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   if (auto e = check_finite(c.bootstrap_values, "bootstrap_values")) return e;
   for (std::size_t i = 0; i < n; ++i) {
     if (c.log_probs[i] > 1e-4F) {
-      return error(RejectReason::kBadValue, "log_probs[" + std::to_string(i) + "] is " + std::to_string(c.log_probs[i]) + " > 0");
+      return error(RejectReason::kBadValue,
+                   "log_probs[" + std::to_string(i) + "] is " + std::to_string(c.log_probs[i]) + " > 0");
     }
   }
   for (std::size_t i = 0; i < c.episodes.size(); ++i) {
@@ -131,8 +134,8 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
       return error(RejectReason::kNonFinite, "episodes[" + std::to_string(i) + "]");
     }
     if (s.final_exposure < 0.0F || s.final_exposure > 1.0F) {
-      return error(RejectReason::kBadValue, "episodes[" + std::to_string(i) + "].final_exposure is " +
-                                                std::to_string(s.final_exposure));
+      return error(RejectReason::kBadValue,
+                   "episodes[" + std::to_string(i) + "].final_exposure is " + std::to_string(s.final_exposure));
     }
   }
   return std::nullopt;
@@ -140,7 +143,8 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
 
 Validation validate_weights(const PolicyWeights& w, std::size_t max_params) {
   if (w.params.size() > max_params) {
-    return error(RejectReason::kOversized, std::to_string(w.params.size()) + " params exceed " + std::to_string(max_params));
+    return error(RejectReason::kOversized,
+                 std::to_string(w.params.size()) + " params exceed " + std::to_string(max_params));
   }
   std::size_t declared = 0;
   for (const TensorLayout& t : w.layout) {
@@ -152,7 +156,8 @@ Validation validate_weights(const PolicyWeights& w, std::size_t max_params) {
       count *= d;
     }
     declared += count;
-    if (declared > max_params) return error(RejectReason::kOversized, "layout declares more than " + std::to_string(max_params) + " params");
+    if (declared > max_params)
+      return error(RejectReason::kOversized, "layout declares more than " + std::to_string(max_params) + " params");
   }
   if (auto e = check_length(w.params.size(), declared, "params (sum of layout shapes)")) return e;
   if (auto e = check_finite(w.params, "params")) return e;

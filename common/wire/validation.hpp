@@ -14,17 +14,17 @@
 namespace surveyor::wire {
 
 enum class RejectReason : std::uint8_t {
-  kBadId,          // empty or overlong actor/client id
-  kBadShape,       // zero or unexpected dimensions
-  kOversized,      // over the configured limits
-  kBadEncoding,    // unknown observation encoding
-  kWrongLength,    // an array's length does not match the declared shape
-  kBadAction,      // action index >= kNumActions
-  kBadValue,       // out of range (done flag not 0/1, log-prob > 0, exposure outside [0, 1], ...)
-  kNonFinite,      // NaN or infinity
-  kBadChecksum,    // PolicyWeights checksum mismatch
-  kFuturePolicy,   // a policy version the learner has not published yet
-  kStalePolicy,    // older than max_policy_lag versions (usually dropped, not rejected: caller decides)
+  kBadId,         // empty or overlong actor/client id
+  kBadShape,      // zero or unexpected dimensions
+  kOversized,     // over the configured limits
+  kBadEncoding,   // unknown observation encoding
+  kWrongLength,   // an array's length does not match the declared shape
+  kBadAction,     // action index >= kNumActions
+  kBadValue,      // out of range (done flag not 0/1, log-prob > 0, exposure outside [0, 1], ...)
+  kNonFinite,     // NaN or infinity
+  kBadChecksum,   // PolicyWeights checksum mismatch
+  kFuturePolicy,  // a policy version the learner has not published yet
+  kStalePolicy,   // older than max_policy_lag versions (usually dropped, not rejected: caller decides)
 };
 inline constexpr std::size_t kRejectReasonCount = 11;
 
@@ -40,10 +40,10 @@ using Validation = std::optional<ValidationError>;  // nullopt = accepted
 
 // Bounds on a trajectory chunk; a sample over any of them is kOversized.
 struct ChunkLimits {
-  std::uint32_t max_steps = 4096;                  // T
-  std::uint32_t max_envs = 1024;                   // N
-  std::size_t max_payload_bytes = 64u << 20;       // all arrays together, as received
-  std::size_t max_episodes = 1u << 16;             // EpisodeStat entries
+  std::uint32_t max_steps = 4096;             // T
+  std::uint32_t max_envs = 1024;              // N
+  std::size_t max_payload_bytes = 64u << 20;  // all arrays together, as received
+  std::size_t max_episodes = 1u << 16;        // EpisodeStat entries
   // Expected observation shape; 0 = accept any (non-zero) size.
   std::uint32_t obs_channels = 0;
   std::uint32_t obs_height = 0;

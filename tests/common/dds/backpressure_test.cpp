@@ -82,8 +82,8 @@ TEST(BackPressure, AcrossProcessesTheActorBlocksAndEveryChunkArrivesOnce) {
   const RunScope learner_run(learner_side, run);
   Reader<wire::TrajectoryTopic> reader(learner_run, trajectory_qos(kSmallLimits));
   constexpr std::uint64_t kCount = 400;  // ~13 MB: more than Cyclone's WhcHigh (8 MB) plus the reader's 4
-  testing::Subprocess actor({SURVEYOR_DDS_TEST_PEER, "chunks", run, "a0", std::to_string(kCount),
-                             std::to_string(kSmallLimits.max_samples)});
+  testing::Subprocess actor(
+      {SURVEYOR_DDS_TEST_PEER, "chunks", run, "a0", std::to_string(kCount), std::to_string(kSmallLimits.max_samples)});
   // The actor reports its first timeout while this reader holds everything and takes nothing.
   const auto blocked = actor.wait_for_line("blocked", 20s);
   ASSERT_TRUE(blocked) << "the actor never blocked";

@@ -50,8 +50,8 @@ int chunks(const std::string& run, const std::string& actor, std::uint64_t count
   const dds::Participant participant;
   const dds::RunScope scope(participant, run);
   dds::Writer<wire::TrajectoryTopic> writer(
-      scope, dds::trajectory_qos({.max_samples = max_samples, .max_samples_per_actor = max_samples,
-                                  .max_blocking_time = 200ms}));
+      scope, dds::trajectory_qos(
+                 {.max_samples = max_samples, .max_samples_per_actor = max_samples, .max_blocking_time = 200ms}));
   if (!writer.wait_for_readers(1, 10s)) return 2;
   std::uint64_t timeouts = 0;
   for (std::uint64_t seq = 0; seq < count; ++seq) {

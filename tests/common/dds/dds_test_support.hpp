@@ -15,11 +15,11 @@ namespace surveyor::dds::testing {
 // "<Suite>.<Test>-<pid>" with characters outside [A-Za-z0-9_.-] replaced by '_'.
 inline std::string private_run_name(const std::string& suffix = "") {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "." + info->name() + "-" +
-                     std::to_string(::getpid()) + suffix;
+  std::string name =
+      std::string(info->test_suite_name()) + "." + info->name() + "-" + std::to_string(::getpid()) + suffix;
   for (char& c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '.' || c == '-';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
     if (!ok) c = '_';
   }
   return name;

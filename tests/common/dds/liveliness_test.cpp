@@ -36,8 +36,8 @@ std::chrono::milliseconds time_to_notice_death(int signal) {
 
   const auto t0 = std::chrono::steady_clock::now();
   actor.kill(signal);
-  const bool noticed = heartbeats.wait_for_writers(
-      [](const auto& r) { return r.alive_writers() == 0; }, kLivelinessLease + 8s);
+  const bool noticed =
+      heartbeats.wait_for_writers([](const auto& r) { return r.alive_writers() == 0; }, kLivelinessLease + 8s);
   const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
   EXPECT_TRUE(noticed) << "still " << heartbeats.matched_writers() << " matched after " << took.count() << " ms";
   actor.wait();

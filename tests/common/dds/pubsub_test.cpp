@@ -109,7 +109,8 @@ TEST_F(PubSub, MalformedChunksArriveAndAreRejectedByValidation) {
   wire::RejectCounters rejects;
   std::vector<std::uint64_t> accepted;
   for (const auto& c : got) {
-    if (const auto bad = wire::validate_chunk(c, limits)) rejects.add(bad->reason); else accepted.push_back(c.chunk_seq);
+    if (const auto bad = wire::validate_chunk(c, limits)) rejects.add(bad->reason);
+    else accepted.push_back(c.chunk_seq);
   }
   EXPECT_EQ(accepted, std::vector<std::uint64_t>{3});
   EXPECT_EQ(rejects.summary(), "oversized=1 wrong_length=1 non_finite=1");

@@ -80,7 +80,7 @@ TEST(Import, SyntheticDungeonKeepsTheConnectedRoomAndItsWalls) {
   EXPECT_EQ(map.width, 8);
   EXPECT_EQ(map.height, 6);
   EXPECT_EQ(map.start, (Cell{2, 2}));
-  EXPECT_FALSE(map.is_building(7, 5));                  // the unconnected free block is outside
+  EXPECT_FALSE(map.is_building(7, 5));                     // the unconnected free block is outside
   EXPECT_EQ(map.building_cells() - map.wall_cells(), 12);  // the 4 x 3 room
   EXPECT_EQ(map.wall_cells(), 2 * 4 + 2 * 3);              // its sides, not its corners
   EXPECT_EQ(invariant_violation(map), "");

@@ -94,7 +94,8 @@ TEST(MapSet, TruncatedFilesAreRejectedAtEveryLength) {
   TempDir dir;
   write_map_set(dir.file("full.maps"), generate_map_set(MapKind::kD1, 3, 1));
   const std::string full = read_file(dir.file("full.maps"));
-  for (const std::size_t keep : {std::size_t{0}, std::size_t{5}, std::size_t{31}, std::size_t{32}, full.size() / 2, full.size() - 1}) {
+  for (const std::size_t keep :
+       {std::size_t{0}, std::size_t{5}, std::size_t{31}, std::size_t{32}, full.size() / 2, full.size() - 1}) {
     const auto path = dir.write("cut.maps", full.substr(0, keep));
     const std::string msg = error_of([&] { (void)read_map_set(path); });
     EXPECT_NE(msg.find("cut.maps"), std::string::npos) << keep;
@@ -112,7 +113,8 @@ TEST(MapSet, BadMagicVersionAndTrailingBytesAreRejected) {
   bad = data;
   bad[8] = 9;
   EXPECT_NE(error_of([&] { (void)read_map_set(dir.write("v.maps", bad)); }).find("version 9"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_map_set(dir.write("t.maps", data + "xx")); }).find("oversized"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)read_map_set(dir.write("t.maps", data + "xx")); }).find("oversized"),
+            std::string::npos);
 }
 
 TEST(MapSet, ChecksumAndCompressedDataCorruptionAreDetected) {
@@ -121,7 +123,8 @@ TEST(MapSet, ChecksumAndCompressedDataCorruptionAreDetected) {
   const std::string data = read_file(dir.file("ok.maps"));
   std::string bad = data;
   bad[12] = static_cast<char>(bad[12] ^ 0x01);  // the stored CRC
-  EXPECT_NE(error_of([&] { (void)read_map_set(dir.write("c.maps", bad)); }).find("checksum mismatch"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)read_map_set(dir.write("c.maps", bad)); }).find("checksum mismatch"),
+            std::string::npos);
   bad = data;
   bad[bad.size() / 2 + 16] = static_cast<char>(bad[bad.size() / 2 + 16] ^ 0x5A);  // inside the zlib stream
   const std::string msg = error_of([&] { (void)read_map_set(dir.write("z.maps", bad)); });
@@ -165,7 +168,8 @@ TEST(MapSet, RandomlyCorruptedPayloadsThrowAndNeverCrash) {
     for (int k = 0; k < 1 + trial % 4; ++k) {
       state = state * 6364136223846793005ULL + 1442695040888963407ULL;
       const bool early = trial % 2 == 0;  // half the trials hit the header and first map record
-      const std::size_t at = static_cast<std::size_t>((state >> 33) % (early ? std::min<std::size_t>(64, bad.size()) : bad.size()));
+      const std::size_t at =
+          static_cast<std::size_t>((state >> 33) % (early ? std::min<std::size_t>(64, bad.size()) : bad.size()));
       bad[at] = static_cast<std::uint8_t>(state >> 13);
     }
     if (trial % 5 == 0) bad.resize(bad.size() - (state >> 40) % bad.size());

@@ -113,11 +113,16 @@ TEST(RosMap, YamlWithMissingOrBadFieldsIsRejected) {
   TempDir dir;
   dir.write("m.pgm", small_pgm());
   const std::pair<std::string, std::string> cases[] = {
-      {"resolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "missing field 'image'"},
-      {"image: m.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "missing field 'resolution'"},
-      {"image: m.pgm\nresolution: fast\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "'resolution' has the wrong type"},
-      {"image: m.pgm\nresolution: 0.05\norigin: [0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "origin needs 3"},
-      {"image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.1\nfree_thresh: 0.5\n", "thresholds"},
+      {"resolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+       "missing field 'image'"},
+      {"image: m.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+       "missing field 'resolution'"},
+      {"image: m.pgm\nresolution: fast\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+       "'resolution' has the wrong type"},
+      {"image: m.pgm\nresolution: 0.05\norigin: [0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+       "origin needs 3"},
+      {"image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.1\nfree_thresh: 0.5\n",
+       "thresholds"},
       {std::string(kYaml) + "surveyor_start: [3]\n", "surveyor_start needs"},
       {"image: [unclosed\n", "invalid YAML"},
       {"just a string\n", "expected a mapping"},
@@ -138,7 +143,8 @@ TEST(RosMap, MissingImageNoFreeCellAndStartInAWallAreRejected) {
   EXPECT_NE(error_of([&] { (void)read_ros_map(yaml); }).find("m.yaml: map has no free cell"), std::string::npos);
   dir.write("m.pgm", small_pgm());
   const auto walled = dir.write("w.yaml", std::string(kYaml) + "surveyor_start: [1, 2]\n");
-  EXPECT_NE(error_of([&] { (void)read_ros_map(walled); }).find("w.yaml: start (1, 2) is inside a wall"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)read_ros_map(walled); }).find("w.yaml: start (1, 2) is inside a wall"),
+            std::string::npos);
   const auto off = dir.write("o.yaml", std::string(kYaml) + "surveyor_start: [9, 9]\n");
   EXPECT_NE(error_of([&] { (void)read_ros_map(off); }).find("outside the 4x3 grid"), std::string::npos);
 }

@@ -26,7 +26,7 @@ TEST(Stats, TableShowsMeanAndStdLikeThePaper) {
   set.kind = "d1";
   set.seed = 3;
   set.source = "generated";
-  set.maps.push_back(map_from_ascii({"S.#.", "...."}));         // 8 cells, 1 wall
+  set.maps.push_back(map_from_ascii({"S.#.", "...."}));          // 8 cells, 1 wall
   set.maps.push_back(map_from_ascii({"S.#.", "..#.", "...."}));  // 12 cells, 2 walls
   const MapSetStats s = compute_stats(set);
   EXPECT_EQ(s.maps, 2);

@@ -21,10 +21,10 @@ TEST(Observation, AgentAtCentreAndOutsideFilledWithObstacle) {
   encode_observation(env.knowledge(), env.agent(), oc, obs, {});
   // Agent (1,1) sits at pixel (4,4); pixel (px,py) shows cell (px - 3, py - 3).
   EXPECT_EQ(obs[4 * 8 + 4], kAgentValue);
-  EXPECT_EQ(obs[4 * 8 + 5], kFreeValue);       // cell (2,1)
-  EXPECT_EQ(obs[4 * 8 + 3], kObstacleValue);   // cell (0,1): outside the building
-  EXPECT_EQ(obs[0], kObstacleValue);           // cell (-3,-3): off the grid
-  EXPECT_EQ(obs[7 * 8 + 7], kObstacleValue);   // cell (4,4): off the grid
+  EXPECT_EQ(obs[4 * 8 + 5], kFreeValue);      // cell (2,1)
+  EXPECT_EQ(obs[4 * 8 + 3], kObstacleValue);  // cell (0,1): outside the building
+  EXPECT_EQ(obs[0], kObstacleValue);          // cell (-3,-3): off the grid
+  EXPECT_EQ(obs[7 * 8 + 7], kObstacleValue);  // cell (4,4): off the grid
 }
 
 TEST(Observation, MaxPoolingKeepsThePalette) {

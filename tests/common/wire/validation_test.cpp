@@ -56,7 +56,8 @@ TEST(ValidateChunk, RejectsNonFiniteRewardsValuesAndLogProbs) {
   expect_reason(chunk_with([](auto& c) { c.values[0] = kInf; }), RejectReason::kNonFinite, "values[0]");
   expect_reason(chunk_with([](auto& c) { c.log_probs[1] = -kInf; }), RejectReason::kNonFinite, "log_probs[1]");
   expect_reason(chunk_with([](auto& c) { c.bootstrap_values[1] = kNaN; }), RejectReason::kNonFinite, "bootstrap");
-  expect_reason(chunk_with([](auto& c) { c.episodes[0].episode_return = kNaN; }), RejectReason::kNonFinite, "episodes[0]");
+  expect_reason(chunk_with([](auto& c) { c.episodes[0].episode_return = kNaN; }), RejectReason::kNonFinite,
+                "episodes[0]");
 }
 
 TEST(ValidateChunk, RejectsActionsOfEightOrMore) {
