@@ -12,6 +12,7 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("max_steps", &c.max_steps, "episode step limit");
   t.add("collision_penalty", &c.collision_penalty, "l: extra penalty of a collision");
   t.add("exposure_reward_scale", &c.exposure_reward_scale, "d: reward per newly exposed cell at E = 1");
+  t.add("exposure_reward_linear", &c.exposure_reward_linear, "w: reward d * n_new * (E^4 + w); 0 = the paper's");
   t.add("obs_window", &c.obs_window, "agent-centred crop side in cells");
   t.add("obs_output", &c.obs_output, "network input side in pixels");
   t.add("obs_pooling", &c.obs_pooling, "pooling of the crop: max | mean");
@@ -74,6 +75,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.env.max_steps = c.max_steps;
   v.env.collision_penalty = c.collision_penalty;
   v.env.exposure_reward_scale = c.exposure_reward_scale;
+  v.env.exposure_reward_linear = c.exposure_reward_linear;
   v.observation.window = c.obs_window;
   v.observation.output = c.obs_output;
   v.observation.pooling = sim::parse_pooling(c.obs_pooling);

@@ -16,6 +16,7 @@ struct PpoConfig {
   int max_steps = 400;               // episode step limit
   float collision_penalty = 2.0F;    // l of the paper's reward
   float exposure_reward_scale = 0.1F;  // d of the paper's reward
+  float exposure_reward_linear = 0.0F; // w: reward d * n_new * (E^4 + w); 0 = the paper's (common/sim/mapping_env.hpp)
   int obs_window = 128;              // agent-centred crop side, cells
   int obs_output = 64;               // network input side, pixels (window / output = pooling factor)
   std::string obs_pooling = "max";   // max | mean

@@ -19,6 +19,9 @@ void validate_env_config(const EnvConfig& config) {
   if (!std::isfinite(config.exposure_reward_scale) || config.exposure_reward_scale < 0.0F) {
     bad("exposure_reward_scale", config.exposure_reward_scale, "[0, inf)");
   }
+  if (!std::isfinite(config.exposure_reward_linear) || config.exposure_reward_linear < 0.0F) {
+    bad("exposure_reward_linear", config.exposure_reward_linear, "[0, inf)");
+  }
 }
 
 MappingEnv::MappingEnv(const EnvConfig& config) : config_(config), rays_(config.sensor) {
@@ -72,7 +75,8 @@ StepResult MappingEnv::step(int action) {
     result.newly_exposed = sense();
     const double e = knowledge_.exposure();
     const double e2 = e * e;
-    result.reward = -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) * e2 * e2);
+    result.reward = -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) *
+                                               (e2 * e2 + config_.exposure_reward_linear));
   } else {
     result.collided = true;
     result.reward = -1.0F - config_.collision_penalty;

@@ -26,9 +26,12 @@
 //  2. After a move the 16 range sensors fire from the new cell (see sensor.hpp for the exact ray model);
 //     every crossed cell is revealed in the knowledge map with its true value.
 //  3. Reward (the paper's eq. "non-stationary reward"):
-//         r = -1 + ( -l                 if the move collided
-//                   d * n_new * E^4     otherwise )
+//         r = -1 + ( -l                      if the move collided
+//                   d * n_new * (E^4 + w)    otherwise )
 //     with n_new the building cells exposed by this step, E the exposure after it, l and d from EnvConfig.
+//     w = 0 is the paper's reward. w > 0 (exposure_reward_linear) adds a reward linear in the newly exposed
+//     cells: with E^4 alone a random policy (E ~ 0.2 after 400 steps on d1) earns almost nothing for
+//     exploring, and PPO on 2 cores spends its budget learning only to avoid walls (docs/RESULTS.md).
 //  4. The episode ends (done) when E >= target_exposure (success) or after max_steps steps.
 //
 // Determinism: the environment has no randomness of its own. The same map, start and actions give the
@@ -50,6 +53,7 @@ struct EnvConfig {
   double target_exposure = 0.98;        // E at which the episode succeeds, in (0, 1]
   float collision_penalty = 2.0F;       // l: extra penalty of a collision (paper: l > 1)
   float exposure_reward_scale = 0.1F;   // d: reward per newly exposed cell at full exposure (E = 1)
+  float exposure_reward_linear = 0.0F;  // w: added to E^4 (0 = the paper's reward)
 };
 
 // Throws std::invalid_argument naming the field when a value is out of range.

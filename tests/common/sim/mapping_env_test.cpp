@@ -40,6 +40,19 @@ TEST(MappingEnv, CollisionIsNotExecutedAndIsPenalised) {
   EXPECT_EQ(env.agent(), (Cell{1, 2}));
 }
 
+TEST(MappingEnv, LinearExposureTermAddsToThePaperReward) {
+  const Map map = testing::map_from_ascii({"        ", " S..... ", "        "});
+  EnvConfig c = four_ray_config();
+  c.exposure_reward_linear = 0.25F;
+  MappingEnv env(c);
+  env.reset(map);
+  const StepResult r = env.step(kRight);  // one new cell, E = 5/6
+  EXPECT_FLOAT_EQ(r.reward, static_cast<float>(-1.0 + 0.5 * 1 * (std::pow(5.0 / 6.0, 4) + 0.25)));
+  EXPECT_FLOAT_EQ(env.step(kLeft).reward, -1.0F);  // nothing new: no exposure reward at all
+  c.exposure_reward_linear = -0.1F;
+  EXPECT_THROW(MappingEnv{c}, std::invalid_argument);
+}
+
 TEST(MappingEnv, RewardMatchesThePaperFormulaByHand) {
   // A 1-row corridor of 6 free cells, range-3 sensor with 4 rays.
   const Map map = testing::map_from_ascii({"        ", " S..... ", "        "});
