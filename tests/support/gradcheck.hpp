@@ -6,10 +6,19 @@
 //
 // Tolerance (kGradTolerance = 1e-2): the layers compute in float32 while the loss is summed in double.
 // With eps = 1e-3 on O(1) values the float rounding of the forward pass moves the difference quotient by
-// up to ~3e-4, well under 1% of the floor (5e-2). A ReLU kink within eps of an entry makes the quotient
-// meaningless (it averages two slopes); such an entry shows as one-sided slopes that differ by at least the
-// error, is counted as `nonsmooth` and left out. In a ReLU network every weight feeds dozens of units, so a
-// few percent of entries sit near some kink; checks allow up to 20% and every other entry must pass.
+// up to ~3e-4, well under 1% of the floor (5e-2).
+//
+// Kinks. A ReLU kink within eps of an entry makes the quotient meaningless (it averages two slopes). A
+// wrong gradient is wrong at every scale, a kink's effect vanishes as the step shrinks below its distance,
+// so an entry that fails at eps is measured again at eps / 10: if the one-sided slopes agree there (the
+// loss is linear at that scale), that finer quotient is the estimate the entry is judged by. Comparing
+// the one-sided slopes at eps alone is not enough: one kink on each side can shift both alike (the map
+// predictor's whole-model check met this at dec3.bias[0]: slopes -0.9995 / -1.0011 at eps = 1e-3, kinks at
+// about +1e-4 and -2.5e-4, slopes -0.9341 / -0.9335 at 1e-4 = the analytic -0.9341). Where the slopes
+// disagree at both scales (a kink within eps / 10, or exactly at the entry) and their spread alone can
+// explain the error, the entry is counted as `nonsmooth` and left out. In a ReLU network every weight
+// feeds dozens of units, so a few percent of entries sit near some kink; checks allow up to 20% and every
+// other entry must pass.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -68,21 +77,37 @@ inline GradCheckResult check_gradient(std::span<float> values, std::span<const f
   const double base = loss();
   for (std::size_t i = 0; i < values.size(); i += stride) {
     const float saved = values[i];
-    values[i] = static_cast<float>(saved + options.eps);
-    const double up = loss();
-    values[i] = static_cast<float>(saved - options.eps);
-    const double down = loss();
-    values[i] = saved;
-    const double numeric = (up - down) / (2.0 * options.eps);
     const double a = analytic[i];
-    const double error = relative(a, numeric);
+    // The central quotient at step h and the spread of the two one-sided slopes, with the float steps
+    // actually taken.
+    struct Estimate {
+      double central, low, high;
+    };
+    auto estimate = [&](double h) {
+      values[i] = static_cast<float>(saved + h);
+      const double h_up = static_cast<double>(values[i]) - saved;
+      const double up = loss();
+      values[i] = static_cast<float>(saved - h);
+      const double h_down = static_cast<double>(saved) - values[i];
+      const double down = loss();
+      values[i] = saved;
+      const double right = (up - base) / h_up;
+      const double left = (base - down) / h_down;
+      return Estimate{(up - down) / (h_up + h_down), std::min(left, right), std::max(left, right)};
+    };
     ++result.checked;
-    // One-sided slopes differ by about the slope jump when a kink lies within eps. If that jump alone can
-    // explain the disagreement, the entry says nothing about the gradient: skip it (and count it).
-    const double jump = std::abs((up - base) - (base - down)) / options.eps;
-    if (error >= kGradTolerance && jump >= std::abs(a - numeric)) {
-      ++result.nonsmooth;
-      continue;
+    const Estimate coarse = estimate(options.eps);
+    double numeric = coarse.central;
+    double error = relative(a, numeric);
+    if (error >= kGradTolerance) {
+      const Estimate fine = estimate(0.1 * options.eps);
+      if (relative(fine.low, fine.high) < kGradTolerance) {  // linear at the finer scale: judge by it
+        numeric = fine.central;
+        error = relative(a, numeric);
+      } else if (std::max(coarse.high, fine.high) - std::min(coarse.low, fine.low) >= std::abs(a - numeric)) {
+        ++result.nonsmooth;  // kinked at both scales, and the kinks alone can explain the disagreement
+        continue;
+      }
     }
     if (error > result.worst_error || result.worst_entry.empty()) {
       result.worst_error = error;

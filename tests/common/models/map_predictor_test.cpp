@@ -2,13 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <tuple>
 #include <vector>
 
 #include "common/nn/losses/bce.hpp"
 #include "common/nn/optim/adam.hpp"
+#include "common/nn/optim/schedule.hpp"
 #include "tests/support/gradcheck.hpp"
+#include "tests/support/reference_net.hpp"
 
 namespace surveyor::models {
 namespace {
@@ -58,16 +62,27 @@ TEST(MapPredictor, EncodesCellCodesOneHotAndPadsWithZeros) {
   EXPECT_THROW(net.encode(bad, 1, 1, 1, x), std::invalid_argument);
 }
 
-TEST(MapPredictor, WholeModelGradientsMatchFiniteDifferences) {
-  MapPredictor net({.channels = {4, 6, 6}, .strides = {1, 2, 2}, .height = 8, .width = 8});
-  net.initialize(2);
-  nn::Tensor x(2, {8, 8, 3});
-  nn::Rng rng(3);
-  testing::fill_uniform(x, rng, 0.0f, 1.0f);
-  testing::GradCheckOptions options;
-  options.max_entries = 80;
-  const auto result = testing::check_graph(net.graph(), x, 5, options);
-  EXPECT_TRUE(result.ok()) << result.describe();
+TEST(MapPredictor, WholeModelGradientsMatchFiniteDifferencesOfADoublePrecisionReference) {
+  // Every parameter and input entry, against a double-precision forward written from the layer definitions
+  // (tests/support/reference_net.hpp), which also checks the float forward. A float32 check at eps 1e-3
+  // cannot do this reliably: each decoder bias here feeds up to 2 x 8 x 16 ReLU units, and some unit's kink
+  // within eps shifts the quotient (the old check failed at dec3.bias[0], analytic -0.934, numeric -1.000,
+  // while the reference agrees with -0.934 to 1e-5).
+  for (const auto& [height, width, seed] : {std::tuple{8, 8, 2}, std::tuple{16, 8, 3}}) {
+    MapPredictor net({.channels = {4, 6, 6}, .strides = {1, 2, 2}, .height = 8, .width = 8});
+    net.initialize(static_cast<std::uint64_t>(seed));
+    nn::Rng rng(static_cast<std::uint64_t>(seed) + 10);
+    for (std::size_t p = 0; p < net.parameters().layout().size(); ++p) {  // trained nets have non-zero biases
+      if (net.parameters().layout()[p].name.ends_with(".bias")) {
+        testing::fill_uniform(net.parameters().value(static_cast<int>(p)), rng, -0.1f, 0.1f);
+      }
+    }
+    nn::Tensor x(2, {height, width, 3});
+    testing::fill_uniform(x, rng, 0.0f, 1.0f);
+    const auto result = testing::check_graph_against_reference(net.graph(), x, static_cast<std::uint64_t>(seed) + 20);
+    EXPECT_TRUE(result.ok(testing::kReferenceTolerance)) << height << "x" << width << ": " << result.describe();
+    EXPECT_GT(result.checked, 1600u);
+  }
 }
 
 // A fixed synthetic map family on 16 x 16: an outer wall, one vertical wall with a 3-cell door and one
@@ -111,23 +126,52 @@ SyntheticMaps make_maps(int count, std::uint64_t seed) {
   return maps;
 }
 
+// BCE of the per-cell obstacle frequency of `train` on the cells of `valid` that are unobserved: the best a
+// predictor can do there without looking at the observation.
+double prior_baseline_on_unknown_cells(const SyntheticMaps& train, const SyntheticMaps& valid, int cells) {
+  const auto n = static_cast<std::size_t>(cells);
+  std::vector<double> prior(n, 0.0);
+  for (std::size_t i = 0; i < train.truth.size(); ++i) prior[i % n] += train.truth[i];
+  const double count = static_cast<double>(train.truth.size() / n);
+  double sum = 0.0;
+  int unknown = 0;
+  for (std::size_t i = 0; i < valid.truth.size(); ++i) {
+    if (valid.observed[i] != kCellUnknown) continue;
+    const double p = std::clamp(prior[i % n] / count, 1e-3, 1.0 - 1e-3);
+    sum -= valid.truth[i] > 0.5f ? std::log(p) : std::log(1.0 - p);
+    ++unknown;
+  }
+  return sum / unknown;
+}
+
 TEST(MapPredictor, LearnsToCompletePartiallyObservedMapsValidationLossFallsTenfold) {
+  // 2048 training maps, 600 Adam steps of 32 with the learning rate annealed to zero, judged on 64 held-out
+  // maps. (With 256 training maps the net memorised them: validation BCE bottomed out near 0.045 after
+  // 150 steps and rose again to 0.069 by step 600, while the training BCE fell to 0.007.) Deterministic:
+  // fixed seeds, and the kernels give the same bits at any thread count.
   constexpr int kSide = 16;
-  const SyntheticMaps train = make_maps(256, 1);
+  constexpr int kSteps = 600;
+  constexpr float kLr = 3e-3f;
+  const SyntheticMaps train = make_maps(2048, 1);
   const SyntheticMaps valid = make_maps(64, 2);
   MapPredictor net(small_config(kSide), 2);
   net.initialize(3);
-  nn::Adam adam(net.parameters(), {.lr = 3e-3f});
+  nn::Adam adam(net.parameters(), {.lr = kLr});
   nn::Tensor input, targets, grad;
-  auto loss_on = [&](const SyntheticMaps& maps, int first, int count, bool learn) {
+  std::vector<std::uint8_t> unknown;
+  auto loss_on = [&](const SyntheticMaps& maps, int first, int count, bool learn, bool unknown_only = false) {
     const std::size_t cells = kSide * kSide;
-    net.encode(std::span(maps.observed).subspan(static_cast<std::size_t>(first) * cells, static_cast<std::size_t>(count) * cells),
-               count, kSide, kSide, input);
+    const auto observed = std::span(maps.observed).subspan(static_cast<std::size_t>(first) * cells, static_cast<std::size_t>(count) * cells);
+    net.encode(observed, count, kSide, kSide, input);
     targets.resize(count, {kSide, kSide, 1});
     std::copy_n(maps.truth.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(first) * cells),
                 static_cast<std::size_t>(count) * cells, targets.data());
+    unknown.resize(observed.size());
+    std::transform(observed.begin(), observed.end(), unknown.begin(), [](std::uint8_t c) { return c == kCellUnknown ? 1 : 0; });
+    nn::BceOptions options;
+    if (unknown_only) options.mask = unknown;
     const nn::Tensor& logits = net.forward(input);
-    const double loss = nn::bce_with_logits(logits, targets, grad);
+    const double loss = nn::bce_with_logits(logits, targets, grad, options);
     if (learn) {
       net.parameters().zero_grads();
       net.backward(grad);
@@ -136,9 +180,17 @@ TEST(MapPredictor, LearnsToCompletePartiallyObservedMapsValidationLossFallsTenfo
     return loss;
   };
   const double before = loss_on(valid, 0, 64, false);
-  for (int step = 0; step < 600; ++step) loss_on(train, (step * 32) % 256, 32, true);
+  for (int step = 0; step < kSteps; ++step) {
+    adam.set_lr(nn::linear_anneal(kLr, step + 1, kSteps));
+    loss_on(train, (step * 32) % 2048, 32, true);
+  }
   const double after = loss_on(valid, 0, 64, false);
   EXPECT_LT(after * 10.0, before) << "validation BCE " << before << " -> " << after;
+  // Copying the observed cells is not enough: on the unobserved cells the net must beat the per-cell
+  // prior by a clear margin, i.e. infer walls from their visible parts (measured: 0.086 against 0.148).
+  const double on_unknown = loss_on(valid, 0, 64, false, true);
+  const double prior = prior_baseline_on_unknown_cells(train, valid, kSide * kSide);
+  EXPECT_LT(on_unknown, 0.75 * prior) << "BCE on unobserved cells " << on_unknown << ", per-cell prior " << prior;
 }
 
 TEST(MapPredictor, ForwardAndBackwardAreBitIdenticalAcrossThreadCounts) {
