@@ -272,16 +272,63 @@ bool using_avx512() { return false; }
 
 #endif
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace surveyor::nn::kernels {
+namespace {
+
+// The scalar transpose of the block [r0, r1) x [c0, c1).
+void transpose_scalar(const float* src, int r0, int r1, int c0, int c1, std::ptrdiff_t ld_src, float* dst,
+                      std::ptrdiff_t ld_dst) {
+  for (int r = r0; r < r1; ++r)
+    for (int col = c0; col < c1; ++col) dst[col * ld_dst + r] = src[r * ld_src + col];
+}
+
+#if defined(__AVX2__)
+// dst[j][i] = src[i][j] for an 8 x 8 block, in registers: pairs of rows interleave (unpack), then pairs of
+// pairs (shuffle), then the 128-bit halves swap (permute2f128).
+void transpose_8x8(const float* src, std::ptrdiff_t ld_src, float* dst, std::ptrdiff_t ld_dst) {
+  __m256 r[8];
+  for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(src + i * ld_src);
+  __m256 t[8];
+  for (int i = 0; i < 8; i += 2) {
+    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]);      // a0 b0 a1 b1 | a4 b4 a5 b5
+    t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);  // a2 b2 a3 b3 | a6 b6 a7 b7
+  }
+  __m256 u[8];
+  for (int i = 0; i < 8; i += 4) {
+    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));      // a0 b0 c0 d0 | a4 b4 c4 d4
+    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));  // a1 b1 c1 d1 | a5 ...
+    u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));  // a2 ... | a6 ...
+    u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));  // a3 ... | a7 ...
+  }
+  for (int j = 0; j < 4; ++j) {
+    _mm256_storeu_ps(dst + j * ld_dst, _mm256_permute2f128_ps(u[j], u[j + 4], 0x20));        // column j
+    _mm256_storeu_ps(dst + (j + 4) * ld_dst, _mm256_permute2f128_ps(u[j], u[j + 4], 0x31));  // column j + 4
+  }
+}
+#endif
+
+}  // namespace
 
 void transpose(const float* src, int rows, int cols, std::ptrdiff_t ld_src, float* dst, std::ptrdiff_t ld_dst) {
-  constexpr int kTile = 16;  // square tiles keep both the reads and the writes within a few cache lines
+  constexpr int kTile = 32;  // square tiles keep both the reads and the writes within a few cache lines
   for (int r0 = 0; r0 < rows; r0 += kTile) {
     for (int c0 = 0; c0 < cols; c0 += kTile) {
       const int r1 = std::min(rows, r0 + kTile);
       const int c1 = std::min(cols, c0 + kTile);
-      for (int r = r0; r < r1; ++r)
-        for (int col = c0; col < c1; ++col) dst[col * ld_dst + r] = src[r * ld_src + col];
+#if defined(__AVX2__)
+      const int r8 = r0 + (r1 - r0) / 8 * 8;  // the part of the tile covered by whole 8 x 8 blocks
+      const int c8 = c0 + (c1 - c0) / 8 * 8;
+      for (int r = r0; r < r8; r += 8)
+        for (int col = c0; col < c8; col += 8) transpose_8x8(src + r * ld_src + col, ld_src, dst + col * ld_dst + r, ld_dst);
+      transpose_scalar(src, r0, r8, c8, c1, ld_src, dst, ld_dst);
+      transpose_scalar(src, r8, r1, c0, c1, ld_src, dst, ld_dst);
+#else
+      transpose_scalar(src, r0, r1, c0, c1, ld_src, dst, ld_dst);
+#endif
     }
   }
 }

@@ -1,6 +1,7 @@
 // The AVX-512 product kernels against the portable loops, over shapes that hit every tile edge case.
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <vector>
 
 #include "common/nn/kernels/gemm.hpp"
@@ -98,6 +99,24 @@ TEST(Gemm, TransposeSwapsRowsAndColumns) {
   transpose(src, 2, 3, 3, dst, 2);
   const float expected[6] = {1, 4, 2, 5, 3, 6};
   for (int i = 0; i < 6; ++i) EXPECT_EQ(dst[i], expected[i]);
+}
+
+TEST(Gemm, TransposeOfBlockedAndRaggedSizesWithLeadingDimensions) {
+  // Sizes that mix whole 8 x 8 register blocks, partial 32 x 32 tiles and scalar edges.
+  for (const auto& [rows, cols] : {std::pair{37, 45}, std::pair{64, 512}, std::pair{8, 8}, std::pair{7, 9}}) {
+    const int ld_src = cols + 3;
+    const int ld_dst = rows + 5;
+    std::vector<float> src(static_cast<std::size_t>(rows * ld_src));
+    for (std::size_t i = 0; i < src.size(); ++i) src[i] = static_cast<float>(i);
+    std::vector<float> dst(static_cast<std::size_t>(cols * ld_dst), -1.0f);
+    transpose(src.data(), rows, cols, ld_src, dst.data(), ld_dst);
+    for (int j = 0; j < cols; ++j) {
+      for (int i = 0; i < ld_dst; ++i) {
+        const float want = i < rows ? src[static_cast<std::size_t>(i * ld_src + j)] : -1.0f;  // padding untouched
+        ASSERT_EQ(dst[static_cast<std::size_t>(j * ld_dst + i)], want) << rows << "x" << cols << " at " << i << "," << j;
+      }
+    }
+  }
 }
 
 }  // namespace
