@@ -7,3 +7,8 @@ target_link_libraries(surveyor_bench_sim PRIVATE surveyor_common benchmark::benc
 add_executable(surveyor_transport_bench transport_bench.cpp)
 surveyor_target_defaults(surveyor_transport_bench)
 target_link_libraries(surveyor_transport_bench PRIVATE surveyor_dds surveyor_wire)
+
+# NN: the paper's two networks on common/nn, forward and train-step throughput (docs/BENCHMARKS.md, "NN").
+add_executable(surveyor_bench_nn nn_bench.cpp)
+surveyor_target_defaults(surveyor_bench_nn)
+target_link_libraries(surveyor_bench_nn PRIVATE surveyor_models benchmark::benchmark)
