@@ -5,7 +5,10 @@
 # Seeds: tests/data/fuzz/<target>/ (committed); the growing corpus stays in <build>/corpus/<target>/,
 # crash inputs land in <build>/artifacts/<target>/. See docs/QUALITY.md for what each target checks.
 #   FUZZ_JOBS   build parallelism (default 2)      FUZZ_NICE  nice level of the fuzz runs (default 19)
-#   FUZZ_FLAGS  extra libFuzzer flags (e.g. -jobs=2 -workers=2)
+#   FUZZ_TIMEOUT  seconds one input may take before it counts as a hang (default 10; libFuzzer measures wall
+#                 time, so on a loaded machine raise it: docs/QUALITY.md has a 1 s input taking 48 s at nice 15)
+#   FUZZ_FLAGS  extra libFuzzer flags. Not -jobs/-workers: libFuzzer then writes each job's output to
+#               ./fuzz-N.log instead of the log this script reads (one process is already one worker)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:?usage: bench/fuzz.sh SECONDS [TARGET...]}
@@ -36,10 +39,10 @@ for t in "${targets[@]}"; do
   touch "$marker"
   start=$(date +%s)
   echo "== $t: ${seconds}s (log $log)"
-  # -timeout: a single input taking over 10 s counts as a finding (a hang); -rss_limit_mb: so does 2 GB.
+  # -timeout: a single input taking over FUZZ_TIMEOUT s counts as a finding (a hang); -rss_limit_mb: so does 2 GB.
   set +e
   nice -n "${FUZZ_NICE:-19}" "$build/bin/surveyor_fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 \
-    -timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$artifacts/" ${FUZZ_FLAGS:-} "$corpus" \
+    -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$artifacts/" ${FUZZ_FLAGS:-} "$corpus" \
     >"$log" 2>&1
   rc=$?
   set -e
