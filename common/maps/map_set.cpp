@@ -34,7 +34,7 @@ std::vector<std::uint8_t> pack_bits(const std::vector<std::uint8_t>& cells) {
 
 std::vector<std::uint8_t> unpack_bits(std::span<const std::uint8_t> bits, std::size_t n) {
   std::vector<std::uint8_t> cells(n);
-  for (std::size_t i = 0; i < n; ++i) cells[i] = static_cast<std::uint8_t>((bits[i / 8] >> (i % 8)) & 1u);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = static_cast<std::uint8_t>((unsigned{bits[i / 8]} >> (i % 8)) & 1u);
   return cells;
 }
 
