@@ -3,8 +3,8 @@
 // A tile of C (MR rows x NV vectors of 16 floats) lives in zmm registers for a whole block of k: each step
 // broadcasts MR values of A and multiplies them with NV vectors of B (MR * NV fused multiply-adds). Neither
 // operand is packed: A's rows are pointer lists (implicit im2col) and B's rows are already contiguous, so
-// the only memory traffic is the operands themselves. Measured against Eigen and OpenBLAS on the networks'
-// shapes in bench/nn_gemm_bench.cpp (see docs/BENCHMARKS.md).
+// the only memory traffic is the operands themselves. bench/nn_bench.cpp reports the GFLOP/s the whole
+// networks reach on them (docs/BENCHMARKS.md, "NN").
 #include <algorithm>
 #include <array>
 #include <utility>
