@@ -12,15 +12,23 @@ if (($#)); then
 else
   mapfile -t files < <(bash tools/checked-files.sh '\.(cpp|hpp|h|cc)$')
 fi
+existing=()
+for f in "${files[@]}"; do [[ -f $f ]] && existing+=("$f"); done
+files=("${existing[@]}")
+((${#files[@]})) || { echo "format: no files"; exit 0; }
 bad=()
-for f in "${files[@]}"; do
-  [[ -f $f ]] || continue
-  if ((check)); then
-    "$clang_format" --style=file --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-  else
-    "$clang_format" --style=file -i "$f"
+if ((check)); then
+  # One clang-format process for all files (a process per file took minutes on a loaded 2-core host); the
+  # files to fix are those its diagnostics name ("FILE:LINE:COL: error: code should be clang-formatted").
+  report=$("$clang_format" --style=file --dry-run -Werror "${files[@]}" 2>&1) || true
+  mapfile -t bad < <(grep -oE '^[^:]+:[0-9]+:[0-9]+: error' <<<"$report" | cut -d: -f1 | sort -u)
+  if ((${#bad[@]} == 0)) && grep -q 'error' <<<"$report"; then
+    echo "$report"
+    exit 1
   fi
-done
+else
+  "$clang_format" --style=file -i "${files[@]}"
+fi
 if ((check)); then
   if ((${#bad[@]})); then
     printf 'not formatted (run tools/format.sh %s):\n' "${bad[*]}"
