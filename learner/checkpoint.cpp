@@ -69,6 +69,7 @@ void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy&
   const TrainingCounters& c = info.counters;
   const nlohmann::json counters{{"updates", c.updates},
                                 {"env_steps", c.env_steps},
+                                {"demonstration_steps", c.demonstration_steps},
                                 {"policy_version", c.policy_version},
                                 {"sampling_rng", rng_json(c.sampling_rng)},
                                 {"shuffle_rng", rng_json(c.shuffle_rng)},
@@ -92,6 +93,7 @@ LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threa
     const nlohmann::json c = nlohmann::json::parse(field(m, "ppo.counters", path));
     out.info.counters.updates = c.at("updates").get<std::int64_t>();
     out.info.counters.env_steps = c.at("env_steps").get<std::int64_t>();
+    out.info.counters.demonstration_steps = c.at("demonstration_steps").get<std::int64_t>();
     out.info.counters.policy_version = c.at("policy_version").get<std::uint64_t>();
     out.info.counters.sampling_rng = rng_from_json(c.at("sampling_rng"));
     out.info.counters.shuffle_rng = rng_from_json(c.at("shuffle_rng"));

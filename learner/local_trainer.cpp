@@ -12,6 +12,7 @@
 
 #include "common/rl/rollout_worker.hpp"
 #include "learner/checkpoint.hpp"
+#include "learner/imitation.hpp"
 #include "learner/metrics_log.hpp"
 #include "learner/ppo_learner.hpp"
 
@@ -41,6 +42,24 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates, counters.env_steps);
   } else {
     policy = make_policy(config, config.threads);
+    if (config.bc_steps > 0) {
+      spdlog::info("imitation warm start: {} env steps of frontier-planner demonstrations, {} epochs", config.bc_steps, config.bc_epochs);
+      Demonstrations demos = collect_demonstrations(config, options.maps, config.seed ^ 0xDE305ULL);
+      ImitationMetrics im = train_imitation(config, demos, *policy, config.seed);
+      for (int round = 1; round <= config.bc_dagger_rounds; ++round) {
+        append(demos, collect_demonstrations(config, options.maps, config.seed ^ (0xDA66E7ULL + static_cast<std::uint64_t>(round)),
+                                             policy.get()));
+        spdlog::info("DAgger round {}/{}: refitting on {} labelled states", round, config.bc_dagger_rounds, demos.size());
+        im = train_imitation(config, demos, *policy, config.seed + static_cast<std::uint64_t>(round));
+      }
+      counters.demonstration_steps = static_cast<std::int64_t>(demos.size());
+      // The cloned policy alone, for comparison with what PPO makes of it (eval --planner ppo).
+      save_policy_checkpoint(options.run_dir / "checkpoints" / "imitation.safetensors", *policy, nullptr,
+                             PolicyCheckpoint{config, counters, options.maps_label, {}});
+      spdlog::info("imitation: {} demonstrations ({} episodes, {:.1f}% reached the target), agreement {:.1f}%, {:.0f}s",
+                   demos.size(), demos.episodes, demos.episodes > 0 ? 100.0 * demos.successes / demos.episodes : 0.0,
+                   100.0 * im.accuracy, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
   }
   rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy, config.seed);
   PpoLearner learner(config, *policy, config.seed);

@@ -35,6 +35,10 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("vf_coef", &c.vf_coef, "value loss coefficient");
   t.add("max_grad_norm", &c.max_grad_norm, "global gradient-norm clip");
   t.add("reward_scale", &c.reward_scale, "PPO trains on reward * reward_scale");
+  t.add("bc_steps", &c.bc_steps, "imitation warm start: env steps of frontier demonstrations (0 = off)");
+  t.add("bc_epochs", &c.bc_epochs, "imitation warm start: behaviour-cloning passes over the demonstrations");
+  t.add("bc_learning_rate", &c.bc_learning_rate, "imitation warm start: Adam step size");
+  t.add("bc_dagger_rounds", &c.bc_dagger_rounds, "imitation warm start: DAgger rounds (policy drives, planner labels)");
   t.add("threads", &c.threads, "NN threads of the learner");
   t.add("checkpoint_every", &c.checkpoint_every, "updates between checkpoints (0 = end only)");
   t.add("keep_checkpoints", &c.keep_checkpoints, "periodic checkpoints kept");
@@ -61,6 +65,10 @@ void validate(const PpoConfig& c) {
   if (!(c.clip_coef > 0.0F)) bad("clip_coef", c.clip_coef, "must be > 0");
   if (!(c.max_grad_norm > 0.0F)) bad("max_grad_norm", c.max_grad_norm, "must be > 0");
   if (!(c.reward_scale > 0.0F)) bad("reward_scale", c.reward_scale, "must be > 0");
+  if (c.bc_steps < 0) bad("bc_steps", c.bc_steps, "must be >= 0");
+  if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
+  if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
+  if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
   if (c.threads < 1 || c.threads > 64) bad("threads", c.threads, "is outside 1..64");
   if (c.checkpoint_every < 0) bad("checkpoint_every", c.checkpoint_every, "must be >= 0");
   if (c.keep_checkpoints < 1) bad("keep_checkpoints", c.keep_checkpoints, "must be >= 1");

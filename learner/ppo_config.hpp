@@ -41,6 +41,11 @@ struct PpoConfig {
   float vf_coef = 0.5F;              // value-loss weight
   float max_grad_norm = 0.5F;        // global gradient-norm clip
   float reward_scale = 0.05F;        // PPO sees reward * reward_scale (the env's reward is the paper's)
+  // Imitation warm start (learner/imitation.hpp): 0 = PPO from a random policy, as the paper.
+  std::int64_t bc_steps = 0;         // env steps of frontier-planner demonstrations before PPO
+  int bc_epochs = 4;                 // behaviour-cloning passes over them
+  double bc_learning_rate = 1e-3;    // Adam step size of behaviour cloning
+  int bc_dagger_rounds = 0;          // DAgger rounds after cloning, bc_steps policy-driven steps each
   // Engineering.
   int threads = 2;                   // NN threads of the learner
   int checkpoint_every = 20;         // updates between checkpoints (0 = only at the end)

@@ -5,12 +5,13 @@ add_library(surveyor_tools STATIC
   cmd_eval.cpp
   cmd_tune_frontier.cpp
   cmd_train.cpp
+  cmd_plot.cpp
   eval_results.cpp
   eval_runner.cpp
   path_figure.cpp
   planner_factory.cpp)
 surveyor_target_defaults(surveyor_tools)
-target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner CLI11::CLI11)
+target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner CLI11::CLI11 opencv_imgproc)
 
 add_executable(surveyor main.cpp)
 surveyor_target_defaults(surveyor)

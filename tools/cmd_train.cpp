@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/maps/map_set.hpp"
+#include "learner/checkpoint.hpp"
 #include "learner/local_trainer.hpp"
 #include "tools/commands.hpp"
 
@@ -34,6 +35,9 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
     fmt::print("PPO config fields (set in --config FILE or as --key=value):\n{}", table.help());
     return 0;
   }
+  // A resumed run continues with the checkpoint's config; --config and --key=value may still override
+  // fields (typically total_env_steps, to extend the budget).
+  if (!o.resume.empty()) config = learner::load_policy_checkpoint(o.resume, 1).info.config;
   if (!o.local) throw std::invalid_argument("train: only --local is implemented here; distributed training is surveyor launch");
   if (o.maps.empty()) throw std::invalid_argument("train: --maps FILE is required");
   if (!o.config_file.empty()) table.load_file(o.config_file);

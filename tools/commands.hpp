@@ -28,5 +28,6 @@ void add_maps_command(CLI::App& app, CommandTable& table);  // tools/cmd_maps.cp
 void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cpp
 void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
 void add_train_command(CLI::App& app, CommandTable& table);  // tools/cmd_train.cpp
+void add_plot_curve_command(CLI::App& app, CommandTable& table);  // tools/cmd_plot.cpp
 
 }  // namespace surveyor::tools

@@ -1,1 +1,1 @@
-surveyor_add_test(test_learner SOURCES ppo_learner_test.cpp local_trainer_test.cpp LIBS surveyor_learner)
+surveyor_add_test(test_learner SOURCES ppo_learner_test.cpp local_trainer_test.cpp imitation_test.cpp LIBS surveyor_learner)

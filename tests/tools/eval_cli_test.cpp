@@ -69,6 +69,28 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   // 3 updates, then the remaining 7 of 320 / 32 = 10: one metrics record per update.
   const std::string metrics = read_file(dir.file("run/metrics.jsonl"));
   EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 10);
+  // The resumed run kept the checkpoint's target (85%), not the default.
+  EXPECT_NE(r.output.find("target_exposure=0.85"), std::string::npos) << r.output;
+
+  // The trained policy evaluates with no flag but its checkpoint, and its curve plots.
+  const std::string ckpt = run + "/checkpoints/latest.safetensors";
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --target 0.85 --max-steps 50");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ppo (greedy)"), std::string::npos) << r.output;
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --sample --fallback-after 5 --max-steps 50");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frontier fallback"), std::string::npos) << r.output;
+  r = run_surveyor(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label run --baseline-steps 100 --out " + dir.file("c.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("c.png")));
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo", "needs --checkpoint");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + dir.write("junk.st", "junk").string(), "junk.st");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier --checkpoint " + ckpt, "apply to --planner ppo");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --fallback-after -2", "--fallback-after -2");
+  expect_cli_failure(dir, "plot-curve --metrics " + dir.file("none.jsonl").string() + " --out " + dir.file("x.png").string(), "none.jsonl");
+  expect_cli_failure(dir, "plot-curve --metrics " + dir.write("bad.jsonl", "{\"global_step\": 1}\n").string() + " --out x.png",
+                     "bad.jsonl line 1");
+  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label a --label b --out x.png", "2 --label for 1");
   expect_cli_failure(dir, "train --local --maps " + set + " --learning_rate=fast", "learning_rate");
   expect_cli_failure(dir, "train --local --maps " + set + " --no_such_field=1", "no_such_field");
   expect_cli_failure(dir, "train --local --maps " + set + " --target 2", "target_exposure");
