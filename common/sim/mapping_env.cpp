@@ -13,9 +13,11 @@ void validate_env_config(const EnvConfig& config) {
   auto bad = [](const char* field, auto value, const char* range) {
     throw std::invalid_argument(fmt::format("env config: {} = {} is outside {}", field, value, range));
   };
-  if (!(config.target_exposure > 0.0 && config.target_exposure <= 1.0)) bad("target_exposure", config.target_exposure, "(0, 1]");
+  if (!(config.target_exposure > 0.0 && config.target_exposure <= 1.0))
+    bad("target_exposure", config.target_exposure, "(0, 1]");
   if (config.max_steps < 1 || config.max_steps > 1'000'000) bad("max_steps", config.max_steps, "1..1000000");
-  if (!std::isfinite(config.collision_penalty) || config.collision_penalty < 0.0F) bad("collision_penalty", config.collision_penalty, "[0, inf)");
+  if (!std::isfinite(config.collision_penalty) || config.collision_penalty < 0.0F)
+    bad("collision_penalty", config.collision_penalty, "[0, inf)");
   if (!std::isfinite(config.exposure_reward_scale) || config.exposure_reward_scale < 0.0F) {
     bad("exposure_reward_scale", config.exposure_reward_scale, "[0, inf)");
   }
@@ -32,8 +34,8 @@ StepResult MappingEnv::reset(const Map& map) { return reset(map, map.start); }
 
 StepResult MappingEnv::reset(const Map& map, Cell start) {
   if (!map.in_bounds(start.x, start.y) || map.is_obstacle(start.x, start.y)) {
-    throw std::invalid_argument(fmt::format("MappingEnv::reset: start ({}, {}) of map '{}' is not a free cell",
-                                            start.x, start.y, map.name));
+    throw std::invalid_argument(
+        fmt::format("MappingEnv::reset: start ({}, {}) of map '{}' is not a free cell", start.x, start.y, map.name));
   }
   map_ = &map;
   knowledge_ = KnowledgeMap(map);
@@ -75,8 +77,9 @@ StepResult MappingEnv::step(int action) {
     result.newly_exposed = sense();
     const double e = knowledge_.exposure();
     const double e2 = e * e;
-    result.reward = -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) *
-                                               (e2 * e2 + config_.exposure_reward_linear));
+    result.reward =
+        -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) *
+                                   (e2 * e2 + config_.exposure_reward_linear));
   } else {
     result.collided = true;
     result.reward = -1.0F - config_.collision_penalty;

@@ -60,11 +60,11 @@ struct EnvConfig {
 void validate_env_config(const EnvConfig& config);
 
 struct StepResult {
-  float reward = 0.0F;     // the paper's reward of this step (0 after reset)
-  int newly_exposed = 0;   // n_new: building cells first exposed by this step
-  bool collided = false;   // the move was refused
-  bool done = false;       // success or step limit
-  bool success = false;    // exposure reached the target
+  float reward = 0.0F;    // the paper's reward of this step (0 after reset)
+  int newly_exposed = 0;  // n_new: building cells first exposed by this step
+  bool collided = false;  // the move was refused
+  bool done = false;      // success or step limit
+  bool success = false;   // exposure reached the target
 };
 
 class MappingEnv {
