@@ -9,7 +9,7 @@ set(SURVEYOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcon
 
 # Targets that SURVEYOR_WERROR does not (yet) hold to -Werror: their warnings are still reported. Each entry
 # is work in progress owned elsewhere; docs/QUALITY.md lists the warnings. Remove an entry once it is clean.
-set(SURVEYOR_WERROR_PENDING surveyor_nn test_nn)
+set(SURVEYOR_WERROR_PENDING)
 
 if(SURVEYOR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SURVEYOR_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
