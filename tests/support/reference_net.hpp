@@ -158,7 +158,8 @@ inline RefTensor ref_forward(const nn::Graph& graph, const RefTensor& input, con
         for (int n = 0; n < a.n; ++n)
           for (int yy = 0; yy < a.h; ++yy)
             for (int x = 0; x < a.w; ++x)
-              for (int ch = 0; ch < y.c; ++ch) y.at(n, yy, x, ch) = ch < a.c ? a.at(n, yy, x, ch) : b.at(n, yy, x, ch - a.c);
+              for (int ch = 0; ch < y.c; ++ch)
+                y.at(n, yy, x, ch) = ch < a.c ? a.at(n, yy, x, ch) : b.at(n, yy, x, ch - a.c);
       }
     } else {
       const std::vector<double>& w = params.at(name + ".weight");
