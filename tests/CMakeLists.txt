@@ -22,4 +22,5 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(learner)
+add_subdirectory(actors)
 add_subdirectory(tools)

@@ -88,6 +88,10 @@ struct LearnerStatus {
   std::uint64_t chunks_accepted = 0;
   std::uint64_t chunks_dropped = 0;   // valid but discarded (too old)
   std::uint64_t chunks_rejected = 0;  // failed validation
+  std::uint64_t total_updates = 0;    // the run's update budget (for ETAs)
+  std::uint64_t episodes = 0;         // episodes finished in accepted chunks
+  float episode_return_mean = 0.0F;   // over the learner's recent-episode window
+  float success_rate = 0.0F;          // same window, [0, 1]
   friend bool operator==(const LearnerStatus&, const LearnerStatus&) = default;
 };
 

@@ -182,6 +182,10 @@ dds_return_t LearnerStatusTopic::encode(const Message& m, SampleVisitor visit, v
   s.chunks_accepted = m.chunks_accepted;
   s.chunks_dropped = m.chunks_dropped;
   s.chunks_rejected = m.chunks_rejected;
+  s.total_updates = m.total_updates;
+  s.episodes = m.episodes;
+  s.episode_return_mean = m.episode_return_mean;
+  s.success_rate = m.success_rate;
   return visit(&s, context);
 }
 
@@ -205,6 +209,10 @@ void LearnerStatusTopic::decode(const void* sample, Message& out) {
   out.chunks_accepted = s.chunks_accepted;
   out.chunks_dropped = s.chunks_dropped;
   out.chunks_rejected = s.chunks_rejected;
+  out.total_updates = s.total_updates;
+  out.episodes = s.episodes;
+  out.episode_return_mean = s.episode_return_mean;
+  out.success_rate = s.success_rate;
 }
 
 // ---- ActorStatus ----

@@ -52,7 +52,7 @@ inline TrajectoryChunk sample_chunk(const std::string& actor, std::uint64_t seq,
 }
 
 inline LearnerStatus sample_learner_status(const std::string& run) {
-  return {run, 12, 98304, 12, -0.01F, 0.5F, 1.9F, 0.012F, 0.08F, 0.6F, 4200.0F, 0.0F, 0.4F, 2.0F, 2, 100, 3, 1};
+  return {run, 12, 98304, 12, -0.01F, 0.5F, 1.9F, 0.012F, 0.08F, 0.6F, 4200.0F, 0.0F, 0.4F, 2.0F, 2, 100, 3, 1, 500, 41, 7.5F, 0.25F};
 }
 
 inline ActorStatus sample_actor_status(const std::string& actor) {

@@ -1,0 +1,75 @@
+// surveyor-learner: the distributed PPO learner (learner/distributed_learner.hpp).
+//   surveyor-learner --run NAME [--run-dir DIR] [--config FILE] [--resume | --resume-from FILE] [--key=value ...]
+// Needs CYCLONEDDS_URI (deploy/cyclonedds/loopback.xml on one machine). SIGINT/SIGTERM: checkpoint, exit 0.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/cfg/env.h>
+#include <spdlog/spdlog.h>
+
+#include "learner/distributed_learner.hpp"
+#include "learner/stop_signal.hpp"
+
+int main(int argc, char** argv) {
+  using namespace surveyor;
+  spdlog::cfg::load_env_levels();
+  CLI::App app{"surveyor-learner: PPO on trajectory chunks from surveyor-actor processes over DDS"};
+  std::string run = "default";
+  std::string run_dir;
+  std::string config_file;
+  std::string resume_from;
+  std::string maps_label = "distributed actors";
+  bool resume = false;
+  bool help_config = false;
+  std::int64_t stop_after = -1;
+  app.add_option("--run", run, "run name (the DDS partition; actors must use the same)")->capture_default_str();
+  app.add_option("--run-dir", run_dir, "folder for metrics and checkpoints (default runs/<run>)");
+  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields");
+  app.add_flag("--resume", resume, "continue from the latest checkpoint in <run-dir>/checkpoints");
+  app.add_option("--resume-from", resume_from, "continue from this checkpoint file");
+  app.add_option("--maps-label", maps_label, "what the actors train on (stored in checkpoints)");
+  app.add_option("--stop-after-updates", stop_after, "stop (with a checkpoint) after this many updates");
+  app.add_flag("--help-config", help_config, "list every config field with its default");
+  app.allow_extras();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (help_config) {
+      learner::RunConfig c;
+      ConfigTable table = learner::ppo_config_table(c.ppo);
+      learner::add_distributed_fields(table, c.dist);
+      fmt::print("config fields (--config FILE or --key=value):\n{}", table.help());
+      return 0;
+    }
+    learner::DistributedLearnerOptions o;
+    o.config = learner::load_run_config(config_file, app.remaining());
+    o.run = run;
+    o.run_dir = run_dir.empty() ? std::filesystem::path("runs") / run : std::filesystem::path(run_dir);
+    o.maps_label = maps_label;
+    o.stop_after_updates = stop_after;
+    if (!resume_from.empty()) {
+      if (!std::filesystem::exists(resume_from)) throw std::runtime_error(fmt::format("{}: no such checkpoint", resume_from));
+      o.resume_from = resume_from;
+    } else if (resume) {
+      o.resume_from = learner::latest_checkpoint(o.run_dir / "checkpoints");
+      if (o.resume_from.empty()) {
+        spdlog::warn("--resume: no checkpoint in {}; starting fresh", (o.run_dir / "checkpoints").string());
+      }
+    }
+    learner::install_stop_handlers();
+    o.stop = &learner::stop_flag();
+    const learner::DistributedLearnerResult r = learner::run_distributed_learner(o);
+    fmt::print("learner finished: updates {} env_steps {} checkpoint {}{}\n", r.updates, r.env_steps, r.final_checkpoint.string(),
+               r.stopped ? " (stopped by signal)" : "");
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
