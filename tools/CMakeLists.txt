@@ -6,13 +6,19 @@ add_library(surveyor_tools STATIC
   cmd_tune_frontier.cpp
   cmd_train.cpp
   cmd_plot.cpp
+  cmd_launch.cpp
+  cmd_monitor.cpp
+  run_status.cpp
+  supervisor.cpp
   eval_results.cpp
   eval_runner.cpp
   path_figure.cpp
   planner_factory.cpp)
 surveyor_target_defaults(surveyor_tools)
-target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner CLI11::CLI11 opencv_imgproc)
+target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner surveyor_distributed CLI11::CLI11 opencv_imgproc)
 
 add_executable(surveyor main.cpp)
 surveyor_target_defaults(surveyor)
 target_link_libraries(surveyor PRIVATE surveyor_tools)
+# launch starts these from the same folder.
+add_dependencies(surveyor surveyor-learner surveyor-actor)

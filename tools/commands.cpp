@@ -17,6 +17,8 @@ void register_commands(CLI::App& app, CommandTable& table) {
   add_tune_frontier_command(app, table);
   add_train_command(app, table);
   add_plot_curve_command(app, table);
+  add_launch_command(app, table);
+  add_monitor_command(app, table);
 }
 
 }  // namespace surveyor::tools

@@ -29,5 +29,7 @@ void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cp
 void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
 void add_train_command(CLI::App& app, CommandTable& table);  // tools/cmd_train.cpp
 void add_plot_curve_command(CLI::App& app, CommandTable& table);  // tools/cmd_plot.cpp
+void add_launch_command(CLI::App& app, CommandTable& table);  // tools/cmd_launch.cpp
+void add_monitor_command(CLI::App& app, CommandTable& table);  // tools/cmd_monitor.cpp
 
 }  // namespace surveyor::tools
