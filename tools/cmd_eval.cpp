@@ -52,7 +52,10 @@ int run_eval(const EvalOptions& o) {
   env.target_exposure = o.target;
   env.max_steps = o.max_steps;
   EvalRun run;
+  // The compare table's row label: ppo runs say how they act (greedy, sampled, with the frontier fallback).
   run.planner = o.planner.name;
+  if (o.planner.name == "ppo") run.planner += o.planner.sample ? "-sampled" : "-greedy";
+  if (o.planner.fallback_after > 0) run.planner += "+fallback";
   run.planner_detail = factory()->name();
   run.map_set = std::filesystem::path(o.maps).filename().string();
   run.target = o.target;

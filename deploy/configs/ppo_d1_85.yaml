@@ -1,4 +1,4 @@
-# PPO on d1 training maps (seed 1, 2000 maps) at 85% exposure: the run behind deploy/models/ppo_d1_85.
+# PPO on d1 training maps (seed 1, 2000 maps) at 85% exposure (not yet trained to the end with this config; docs/RESULTS.md).
 # surveyor maps generate --kind d1 --count 2000 --seed 1 --out out/d1_train.mapset
 # surveyor train --local --maps out/d1_train.mapset --config deploy/configs/ppo_d1_85.yaml --run-dir out/runs/ppo_d1_85
 target_exposure: 0.85
@@ -9,6 +9,7 @@ reward_scale: 0.005         # PPO sees reward * 0.005: about 0.06 for a step exp
 clip_vloss: false           # value clipping at clip_coef slows the critic on returns of this size
 bc_steps: 100000              # imitation warm start: frontier-planner demonstrations before PPO (learner/imitation.hpp)
 bc_epochs: 30                 # behaviour cloning at bc_learning_rate 1e-3
+obs_window: 64                # full-resolution 64 x 64 crop: learns >2x faster than 128 -> 64 max-pooled (docs/RESULTS.md)
 num_envs: 16
 num_steps: 128
 total_env_steps: 3000000
