@@ -13,7 +13,10 @@ EvalRun make_run(std::string planner, std::vector<std::pair<int, bool>> episodes
   int k = 0;
   for (const auto& [steps, success] : episodes) {
     planning::EpisodeRecord e;
-    e.map_id = "m" + std::to_string(k++);
+    // Not "m" + std::to_string(...): gcc 12 -O3 reports a false -Wrestrict in the inlined string insert
+    // (GCC bug 105329), an error under CI's -Werror.
+    e.map_id = "m";
+    e.map_id += std::to_string(k++);
     e.steps = steps;
     e.success = success;
     e.final_exposure = success ? 0.99 : 0.9;
