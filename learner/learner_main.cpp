@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   std::int64_t stop_after = -1;
   app.add_option("--run", run, "run name (the DDS partition; actors must use the same)")->capture_default_str();
   app.add_option("--run-dir", run_dir, "folder for metrics and checkpoints (default runs/<run>)");
-  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields");
+  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields (the last one given counts)")->take_last();
   app.add_flag("--resume", resume, "continue from the latest checkpoint in <run-dir>/checkpoints");
   app.add_option("--resume-from", resume_from, "continue from this checkpoint file");
   app.add_option("--maps-label", maps_label, "what the actors train on (stored in checkpoints)");
