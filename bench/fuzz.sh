@@ -49,11 +49,13 @@ for t in "${targets[@]}"; do
   took=$(($(date +%s) - start))
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' "$log" | tail -1 || true)
-  crashes=$(find "$artifacts" -type f -newer "$marker" | wc -l)
+  # Findings: crash-, leak-, timeout-, oom- files. slow-unit- files (an input over -report_slow_units, 10 s of
+  # wall time) are listed but are not findings: FUZZ_TIMEOUT decides what counts as a hang.
+  crashes=$(find "$artifacts" -type f -newer "$marker" ! -name 'slow-unit-*' | wc -l)
   line=$(printf '%-13s execs %10s  %-32s crashes %d  %4ds  exit %d' "$t" "${execs:-0}" "${cov:-cov: ?}" \
     "$crashes" "$took" "$rc")
   echo "$line"
-  ((crashes == 0)) || find "$artifacts" -type f -newer "$marker" | sed 's/^/   new artifact: /'
+  find "$artifacts" -type f -newer "$marker" | sed 's/^/   new artifact: /'
   results+=("$line")
 done
 echo
