@@ -1,5 +1,7 @@
 #include "common/maps/render.hpp"
 
+#include <algorithm>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
 
@@ -68,8 +70,27 @@ RgbImage read_rgb_image(const std::filesystem::path& path) {
   return decode_rgb_image(std::span(reinterpret_cast<const std::uint8_t*>(data.data()), data.size()), path.string());
 }
 
+namespace {
+
+// True when `b` starts like a PNG, JPEG, BMP or PNM (P1-P6) file. Only these reach OpenCV: it would otherwise
+// hand the bytes to every codec it links (DICOM, GDAL rasters, HDR, ...), and GDCM's DICOM reader aborts on a
+// malformed header (fuzz finding tests/data/fuzz/image_import/regressions/dicom_header_abort.bin). OpenCV picks
+// the first decoder whose signature matches, and these four come before the others in its list.
+bool has_supported_signature(std::span<const std::uint8_t> b) {
+  const auto starts = [&](std::initializer_list<std::uint8_t> sig) {
+    return b.size() >= sig.size() && std::equal(sig.begin(), sig.end(), b.begin());
+  };
+  return starts({0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a}) || starts({0xff, 0xd8, 0xff}) || starts({'B', 'M'}) ||
+         (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6');
+}
+
+}  // namespace
+
 RgbImage decode_rgb_image(std::span<const std::uint8_t> encoded, const std::string& source) {
   if (encoded.empty()) throw std::runtime_error(fmt::format("{}: not a readable image (empty)", source));
+  if (!has_supported_signature(encoded)) {
+    throw std::runtime_error(fmt::format("{}: not a PNG, JPEG, BMP or PNM image", source));
+  }
   if (encoded.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw std::runtime_error(fmt::format("{}: image file is too large", source));
   }

@@ -32,9 +32,10 @@ void fill_cell(RgbImage& image, Cell cell, int scale, std::array<std::uint8_t, 3
 // Writes a PNG; throws std::runtime_error naming `path` if encoding or writing fails.
 void write_png(const RgbImage& image, const std::filesystem::path& path);
 
-// Reads any image OpenCV can decode as 8-bit RGB; throws std::runtime_error naming `path`.
+// Reads a PNG, JPEG, BMP or PNM image as 8-bit RGB (other formats are refused before OpenCV sees them);
+// throws std::runtime_error naming `path`.
 [[nodiscard]] RgbImage read_rgb_image(const std::filesystem::path& path);
-// Decodes an encoded image (PNG, ...) already in memory; errors name `source`.
+// Decodes an encoded PNG, JPEG, BMP or PNM image already in memory; errors name `source`.
 [[nodiscard]] RgbImage decode_rgb_image(std::span<const std::uint8_t> encoded, const std::string& source);
 
 }  // namespace surveyor::maps

@@ -76,5 +76,22 @@ TEST(Render, PngWritesAndReadsBack) {
   EXPECT_THROW(write_png(image, dir.file("no/such/dir/r.png")), std::runtime_error);
 }
 
+// Fuzz finding image_import/regressions/dicom_header_abort.bin: bytes that OpenCV would route to its DICOM
+// reader (which aborts on them) are refused by signature, naming the source; a real PNG still decodes.
+TEST(Render, DecodeRefusesFormatsOtherThanPngJpegBmpPnm) {
+  std::vector<std::uint8_t> dicom(132, 0);
+  dicom[128] = 'D', dicom[129] = 'I', dicom[130] = 'C', dicom[131] = 'M';
+  try {
+    (void)decode_rgb_image(dicom, "scan.png");
+    FAIL() << "a DICOM preamble was decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("scan.png: not a PNG, JPEG, BMP or PNM image"), std::string::npos);
+  }
+  testing::TempDir dir;
+  const RgbImage image = render_map(testing::empty_room(3, 2), 3);
+  write_png(image, dir.file("r.png"));
+  EXPECT_EQ(read_rgb_image(dir.file("r.png")).rgb, image.rgb);
+}
+
 }  // namespace
 }  // namespace surveyor::maps
