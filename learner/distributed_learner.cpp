@@ -123,10 +123,7 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   }
   PpoLearner learner(config, *policy, config.seed);
   if (saved_optimizer) {
-    nn::Adam& adam = learner.optimizer();
-    std::copy(saved_optimizer->m().begin(), saved_optimizer->m().end(), adam.m().begin());
-    std::copy(saved_optimizer->v().begin(), saved_optimizer->v().end(), adam.v().begin());
-    adam.set_steps(saved_optimizer->steps());
+    learner.restore_optimizer(*saved_optimizer);
     learner.rng().set_state(counters.shuffle_rng);
   }
 

@@ -47,8 +47,8 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
       Demonstrations demos = collect_demonstrations(config, options.maps, config.seed ^ 0xDE305ULL);
       ImitationMetrics im = train_imitation(config, demos, *policy, config.seed);
       for (int round = 1; round <= config.bc_dagger_rounds; ++round) {
-        append(demos, collect_demonstrations(config, options.maps, config.seed ^ (0xDA66E7ULL + static_cast<std::uint64_t>(round)),
-                                             policy.get()));
+        const std::uint64_t dagger_seed = config.seed ^ (std::uint64_t{0xDA66E7} + static_cast<std::uint64_t>(round));
+        append(demos, collect_demonstrations(config, options.maps, dagger_seed, policy.get()));
         spdlog::info("DAgger round {}/{}: refitting on {} labelled states", round, config.bc_dagger_rounds, demos.size());
         im = train_imitation(config, demos, *policy, config.seed + static_cast<std::uint64_t>(round));
       }
@@ -64,10 +64,7 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
   rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy, config.seed);
   PpoLearner learner(config, *policy, config.seed);
   if (saved_optimizer) {
-    nn::Adam& adam = learner.optimizer();
-    std::copy(saved_optimizer->m().begin(), saved_optimizer->m().end(), adam.m().begin());
-    std::copy(saved_optimizer->v().begin(), saved_optimizer->v().end(), adam.v().begin());
-    adam.set_steps(saved_optimizer->steps());
+    learner.restore_optimizer(*saved_optimizer);
     worker.rng().set_state(counters.sampling_rng);
     learner.rng().set_state(counters.shuffle_rng);
     worker.envs().restore(counters.envs);

@@ -1,5 +1,6 @@
 #include "learner/ppo_learner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -36,6 +37,15 @@ PpoLearner::PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_
       adam_(policy.parameters(), nn::AdamConfig{.lr = static_cast<float>(config.learning_rate)}),
       rng_(seed ^ 0x5EEDF00DULL) {
   validate(config_);
+}
+
+void PpoLearner::restore_optimizer(const nn::Adam& saved) {
+  if (saved.size() != adam_.size()) {
+    throw std::invalid_argument(fmt::format("PpoLearner: saved optimiser holds {} values, the policy has {}", saved.size(), adam_.size()));
+  }
+  std::copy(saved.m().begin(), saved.m().end(), adam_.m().begin());
+  std::copy(saved.v().begin(), saved.v().end(), adam_.v().begin());
+  adam_.set_steps(saved.steps());
 }
 
 void PpoLearner::gather(std::span<const int> indices) {

@@ -35,6 +35,8 @@ class PpoLearner {
   // `num_updates`, which anneals the learning rate linearly when anneal_lr (nn::linear_anneal).
   UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates);
 
+  // Continues from a checkpoint's optimiser: copies its moments and step count (same parameter layout).
+  void restore_optimizer(const nn::Adam& saved);
   [[nodiscard]] nn::Adam& optimizer() { return adam_; }
   [[nodiscard]] const nn::Adam& optimizer() const { return adam_; }
   [[nodiscard]] nn::Rng& rng() { return rng_; }
