@@ -2,6 +2,7 @@
 #include "learner/ppo_learner.hpp"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -111,6 +112,18 @@ TEST(PpoLearner, RejectsChunksOfTheWrongObservationSize) {
   rl::RolloutChunk chunk;
   chunk.resize(2, 2, 32 * 32);
   EXPECT_THROW(learner.update(std::span(&chunk, 1), 1, 1), std::invalid_argument);
+}
+
+TEST(PpoLearner, RestoreOptimizerRefusesStateOfAnotherSize) {
+  const PpoConfig config = small_config();
+  auto policy = make_policy(config, 1);
+  PpoLearner learner(config, *policy, 1);
+  try {
+    learner.restore_optimizer(nn::Adam(12));
+    FAIL() << "accepted a 12-value optimiser";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("saved optimiser holds 12 values"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
