@@ -28,8 +28,8 @@ struct PolicyWeights {
 };
 
 enum class ObservationEncoding : std::uint8_t {
-  kRawU8 = 0,         // one byte per cell
-  kPalette2Bit = 1,   // four cells per byte, cells only in {0, 15, 30, 255}
+  kRawU8 = 0,        // one byte per cell
+  kPalette2Bit = 1,  // four cells per byte, cells only in {0, 15, 30, 255}
 };
 
 struct EpisodeStat {
@@ -61,9 +61,7 @@ struct TrajectoryChunk {
   friend bool operator==(const TrajectoryChunk&, const TrajectoryChunk&) = default;
 
   [[nodiscard]] std::size_t transitions() const { return std::size_t{num_steps} * num_envs; }
-  [[nodiscard]] std::size_t observation_cells() const {
-    return transitions() * obs_channels * obs_height * obs_width;
-  }
+  [[nodiscard]] std::size_t observation_cells() const { return transitions() * obs_channels * obs_height * obs_width; }
 };
 
 // The agent's 8-neighbour moves (common/grid/moves.hpp); an action index must be below this.
@@ -109,10 +107,10 @@ struct ActorStatus {
 
 struct PredictRequest {
   std::string client_id;
-  std::uint64_t request_id = 0;       // per client, echoed in the reply
+  std::uint64_t request_id = 0;  // per client, echoed in the reply
   std::uint32_t width = 0;
   std::uint32_t height = 0;
-  std::vector<std::uint8_t> cells;    // [height * width] observation values {0, 15, 30, 255}
+  std::vector<std::uint8_t> cells;  // [height * width] observation values {0, 15, 30, 255}
   friend bool operator==(const PredictRequest&, const PredictRequest&) = default;
 };
 
@@ -122,12 +120,12 @@ struct PredictReply {
   std::string client_id;
   std::uint64_t request_id = 0;
   PredictStatus status = PredictStatus::kOk;
-  std::string error;                        // empty when status == kOk
+  std::string error;  // empty when status == kOk
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   std::vector<std::uint8_t> probabilities;  // [height * width] P(obstacle) quantized as round(p * 255)
   std::uint64_t model_version = 0;
-  std::uint32_t service_time_us = 0;        // dequeue to reply, inside the service
+  std::uint32_t service_time_us = 0;  // dequeue to reply, inside the service
   friend bool operator==(const PredictReply&, const PredictReply&) = default;
 };
 

@@ -122,7 +122,7 @@ dds_return_t TrajectoryTopic::encode(const Message& m, SampleVisitor visit, void
   s.obs_height = m.obs_height;
   s.obs_width = m.obs_width;
   s.obs_encoding = to_c_enum<surveyor_ObservationEncoding>(m.obs_encoding, ObservationEncoding::kPalette2Bit,
-                                                            "TrajectoryChunk.obs_encoding");
+                                                           "TrajectoryChunk.obs_encoding");
   borrow(s.observations, m.observations, "TrajectoryChunk.observations");
   borrow(s.actions, m.actions, "TrajectoryChunk.actions");
   borrow(s.log_probs, m.log_probs, "TrajectoryChunk.log_probs");

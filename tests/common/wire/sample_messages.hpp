@@ -14,9 +14,12 @@ inline PolicyWeights sample_weights(std::uint64_t version = 3, std::size_t extra
   w.version = version;
   w.learner_update = version * 10;
   w.model = "nature_cnn";
-  w.layout = {{"conv1.weight", {2, 1, 2, 2}}, {"conv1.bias", {2}}, {"fc.weight", {static_cast<std::uint32_t>(3 + extra_params)}}};
+  w.layout = {{"conv1.weight", {2, 1, 2, 2}},
+              {"conv1.bias", {2}},
+              {"fc.weight", {static_cast<std::uint32_t>(3 + extra_params)}}};
   const std::size_t n = 8 + 2 + 3 + extra_params;
-  for (std::size_t i = 0; i < n; ++i) w.params.push_back(0.001F * static_cast<float>(i) - 0.5F + static_cast<float>(version));
+  for (std::size_t i = 0; i < n; ++i)
+    w.params.push_back(0.001F * static_cast<float>(i) - 0.5F + static_cast<float>(version));
   w.checksum = weights_checksum(w.params);
   return w;
 }
@@ -52,7 +55,8 @@ inline TrajectoryChunk sample_chunk(const std::string& actor, std::uint64_t seq,
 }
 
 inline LearnerStatus sample_learner_status(const std::string& run) {
-  return {run, 12, 98304, 12, -0.01F, 0.5F, 1.9F, 0.012F, 0.08F, 0.6F, 4200.0F, 0.0F, 0.4F, 2.0F, 2, 100, 3, 1, 500, 41, 7.5F, 0.25F};
+  return {run,  12,   98304, 12, -0.01F, 0.5F, 1.9F, 0.012F, 0.08F, 0.6F, 4200.0F,
+          0.0F, 0.4F, 2.0F,  2,  100,    3,    1,    500,    41,    7.5F, 0.25F};
 }
 
 inline ActorStatus sample_actor_status(const std::string& actor) {
