@@ -51,7 +51,8 @@ void BM_FrontierDecision(benchmark::State& state) {
   std::mt19937 rng(3);
   for (int i = 0; i < side * side / 25; ++i) map.obstacle[rng() % map.obstacle.size()] = 1;  // 4% clutter
   for (int k = 0; k < side; ++k) {
-    for (const int i : {k, (side - 1) * side + k, k * side, k * side + side - 1}) map.obstacle[static_cast<std::size_t>(i)] = 1;
+    for (const int i : {k, (side - 1) * side + k, k * side, k * side + side - 1})
+      map.obstacle[static_cast<std::size_t>(i)] = 1;
   }
   map.start = Cell{side / 2, side / 2};
   map.obstacle[static_cast<std::size_t>(map.index(side / 2, side / 2))] = 0;

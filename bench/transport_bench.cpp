@@ -55,7 +55,10 @@ Args parse(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
     const std::string v = i + 1 < argc ? argv[i + 1] : "";
-    if (k == "--child") { a.child = true; continue; }
+    if (k == "--child") {
+      a.child = true;
+      continue;
+    }
     ++i;
     if (k == "--count") a.count = std::stoi(v);
     else if (k == "--period-ms") a.period_ms = std::stoi(v);
@@ -71,9 +74,21 @@ Args parse(int argc, char** argv) {
 }
 
 std::vector<std::string> child_argv(const Args& a) {
-  return {"/proc/self/exe", a.mode, "--child", "--run", a.run, "--count", std::to_string(a.count),
-          "--steps", std::to_string(a.steps), "--envs", std::to_string(a.envs), "--side", std::to_string(a.side),
-          "--take", a.take};
+  return {"/proc/self/exe",
+          a.mode,
+          "--child",
+          "--run",
+          a.run,
+          "--count",
+          std::to_string(a.count),
+          "--steps",
+          std::to_string(a.steps),
+          "--envs",
+          std::to_string(a.envs),
+          "--side",
+          std::to_string(a.side),
+          "--take",
+          a.take};
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -104,7 +119,8 @@ int weights_actor(const Args& a) {
       last = r.message.version;
     }
   }
-  say(fmt::format("received {} of {} versions; publish->decoded latency median {:.2f} ms p99 {:.2f} ms max {:.2f} ms; "
+  say(
+      fmt::format("received {} of {} versions; publish->decoded latency median {:.2f} ms p99 {:.2f} ms max {:.2f} ms; "
                   "checksum median {:.2f} ms",
                   latency_ms.size(), a.count, percentile(latency_ms, 0.5), percentile(latency_ms, 0.99),
                   percentile(latency_ms, 1.0), percentile(checksum_ms, 0.5)));
@@ -206,12 +222,12 @@ int trajectory_learner(const Args& a) {
   for (const auto& [seq, k] : seen) dups += k - 1;
   const std::size_t gaps = static_cast<std::size_t>(a.count) - seen.size();
   const auto report = actor.wait_for_line("actor done", 30s);
-  say(fmt::format("trajectory chunks of {:.0f} KB (T={} N={} {}x{} palette), take={}: {} received in {:.2f} s = "
+  say(
+      fmt::format("trajectory chunks of {:.0f} KB (T={} N={} {}x{} palette), take={}: {} received in {:.2f} s = "
                   "{:.0f} samples/s, {:.0f} MB/s; gaps {}, duplicates {}; {}",
                   static_cast<double>(bytes) / static_cast<double>(std::max<std::size_t>(received, 1)) / 1e3, a.steps,
-                  a.envs, a.side, a.side, a.take, received, seconds,
-                  static_cast<double>(received - 1) / seconds, static_cast<double>(bytes) / 1e6 / seconds, gaps, dups,
-                  report.value_or("no actor report")));
+                  a.envs, a.side, a.side, a.take, received, seconds, static_cast<double>(received - 1) / seconds,
+                  static_cast<double>(bytes) / 1e6 / seconds, gaps, dups, report.value_or("no actor report")));
   return actor.wait() == 0 && gaps == 0 && dups == 0 ? 0 : 1;
 }
 

@@ -19,7 +19,8 @@ int field(const nlohmann::json& j, const char* name, int lo, int hi) {
     throw std::invalid_argument(fmt::format("actor-critic config: '{}' missing or not an integer", name));
   }
   const int v = j.at(name).get<int>();
-  if (v < lo || v > hi) throw std::invalid_argument(fmt::format("actor-critic config: {} = {} outside [{}, {}]", name, v, lo, hi));
+  if (v < lo || v > hi)
+    throw std::invalid_argument(fmt::format("actor-critic config: {} = {} outside [{}, {}]", name, v, lo, hi));
   return v;
 }
 
@@ -45,21 +46,26 @@ ActorCriticConfig ActorCriticConfig::from_json(const nlohmann::json& j) {
 }
 
 ActorCritic::ActorCritic(const ActorCriticConfig& config, int threads)
-    : config_(config), graph_(std::make_unique<nn::Graph>(nn::Shape{config.height, config.width, config.channels}, threads)) {
+    : config_(config),
+      graph_(std::make_unique<nn::Graph>(nn::Shape{config.height, config.width, config.channels}, threads)) {
   using nn::Activation;
   using nn::Conv2d;
   using nn::Graph;
   using nn::Linear;
   if (config.height < 36 || config.width < 36) {
-    throw std::invalid_argument(fmt::format("ActorCritic: observation {}x{} smaller than the 36x36 the Nature CNN needs",
-                                            config.height, config.width));
+    throw std::invalid_argument(fmt::format(
+        "ActorCritic: observation {}x{} smaller than the 36x36 the Nature CNN needs", config.height, config.width));
   }
   Graph& g = *graph_;
   const auto relu = Activation::kRelu;
-  conv1_ = g.add("conv1", Conv2d({.in_channels = config.channels, .out_channels = 32, .kernel = 8, .stride = 4, .activation = relu}),
-                 {Graph::kInput});
-  conv2_ = g.add("conv2", Conv2d({.in_channels = 32, .out_channels = 64, .kernel = 4, .stride = 2, .activation = relu}), {conv1_});
-  conv3_ = g.add("conv3", Conv2d({.in_channels = 64, .out_channels = 64, .kernel = 3, .stride = 1, .activation = relu}), {conv2_});
+  conv1_ =
+      g.add("conv1",
+            Conv2d({.in_channels = config.channels, .out_channels = 32, .kernel = 8, .stride = 4, .activation = relu}),
+            {Graph::kInput});
+  conv2_ = g.add("conv2", Conv2d({.in_channels = 32, .out_channels = 64, .kernel = 4, .stride = 2, .activation = relu}),
+                 {conv1_});
+  conv3_ = g.add("conv3", Conv2d({.in_channels = 64, .out_channels = 64, .kernel = 3, .stride = 1, .activation = relu}),
+                 {conv2_});
   const int flat = static_cast<int>(g.shape(conv3_).size());
   fc_ = g.add("fc", Linear({.in_features = flat, .out_features = config.hidden, .activation = relu}), {conv3_});
   head_ = g.add("head", Linear({.in_features = config.hidden, .out_features = config.outputs()}), {fc_});
@@ -100,6 +106,8 @@ const nn::Tensor& ActorCritic::forward(const nn::Tensor& observations) { return 
 
 void ActorCritic::backward(nn::Tensor& grad_head) { graph_->backward(grad_head); }
 
-nlohmann::json ActorCritic::architecture() const { return {{"config", config_.to_json()}, {"graph", graph_->architecture()}}; }
+nlohmann::json ActorCritic::architecture() const {
+  return {{"config", config_.to_json()}, {"graph", graph_->architecture()}};
+}
 
 }  // namespace surveyor::models

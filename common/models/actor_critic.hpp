@@ -24,12 +24,12 @@
 namespace surveyor::models {
 
 struct ActorCriticConfig {
-  int height = 64;                     // observation rows
-  int width = 64;                      // observation columns
-  int channels = 1;                    // observation channels (the paper: 1)
-  int num_actions = 8;                 // the paper's 8 moves
-  int hidden = 512;                    // units of the fully connected layer
-  float input_scale = 1.0f / 255.0f;   // observation bytes are multiplied by this
+  int height = 64;                    // observation rows
+  int width = 64;                     // observation columns
+  int channels = 1;                   // observation channels (the paper: 1)
+  int num_actions = 8;                // the paper's 8 moves
+  int hidden = 512;                   // units of the fully connected layer
+  float input_scale = 1.0f / 255.0f;  // observation bytes are multiplied by this
 
   [[nodiscard]] int outputs() const { return num_actions + 1; }
   [[nodiscard]] nlohmann::json to_json() const;

@@ -18,8 +18,9 @@ namespace {
 
 void validate(const MapPredictorConfig& c) {
   if (c.channels.empty() || c.channels.size() != c.strides.size() || c.channels.size() > 64) {
-    throw std::invalid_argument(fmt::format("map predictor config: {} channel entries and {} strides (need 1..64 of each)",
-                                            c.channels.size(), c.strides.size()));
+    throw std::invalid_argument(
+        fmt::format("map predictor config: {} channel entries and {} strides (need 1..64 of each)", c.channels.size(),
+                    c.strides.size()));
   }
   for (std::size_t i = 0; i < c.channels.size(); ++i) {
     if (c.channels[i] < 1 || c.channels[i] > 4096) {
@@ -41,7 +42,8 @@ std::vector<int> int_list(const nlohmann::json& j, const char* name) {
   }
   std::vector<int> out;
   for (const auto& v : j.at(name)) {
-    if (!v.is_number_integer()) throw std::invalid_argument(fmt::format("map predictor config: '{}' holds a non-integer", name));
+    if (!v.is_number_integer())
+      throw std::invalid_argument(fmt::format("map predictor config: '{}' holds a non-integer", name));
     out.push_back(v.get<int>());
   }
   return out;
@@ -84,8 +86,12 @@ MapPredictor::MapPredictor(const MapPredictorConfig& config, int threads) : conf
   for (int i = 0; i < depth; ++i) {
     const auto u = static_cast<std::size_t>(i);
     previous = g.add(fmt::format("enc{}", i + 1),
-                     nn::Conv2d({.in_channels = in_channels, .out_channels = config.channels[u], .kernel = 3,
-                                 .stride = config.strides[u], .padding = 1, .activation = Activation::kRelu}),
+                     nn::Conv2d({.in_channels = in_channels,
+                                 .out_channels = config.channels[u],
+                                 .kernel = 3,
+                                 .stride = config.strides[u],
+                                 .padding = 1,
+                                 .activation = Activation::kRelu}),
                      {previous});
     encoders_.push_back(previous);
     in_channels = config.channels[u];
@@ -97,8 +103,12 @@ MapPredictor::MapPredictor(const MapPredictorConfig& config, int threads) : conf
     const int out_channels = last ? 1 : config.channels[u - 1];
     const int stride = config.strides[u];
     decoders_[u] = g.add(fmt::format("dec{}", i + 1),
-                         nn::ConvTranspose2d({.in_channels = config.channels[u], .out_channels = out_channels,
-                                              .kernel = 3, .stride = stride, .padding = 1, .output_padding = stride - 1,
+                         nn::ConvTranspose2d({.in_channels = config.channels[u],
+                                              .out_channels = out_channels,
+                                              .kernel = 3,
+                                              .stride = stride,
+                                              .padding = 1,
+                                              .output_padding = stride - 1,
                                               .activation = last ? Activation::kNone : Activation::kRelu}),
                          {previous});
     previous = last ? decoders_[u] : g.add(fmt::format("skip{}", i), nn::Add{}, {decoders_[u], encoders_[u - 1]});
@@ -110,7 +120,8 @@ void MapPredictor::initialize(std::uint64_t seed) {
   nn::Rng rng(seed);
   for (int id : encoders_) nn::kaiming_normal_init(graph_->layer_as<nn::Conv2d>(id), rng);
   for (std::size_t i = decoders_.size(); i-- > 0;) {
-    nn::kaiming_normal_init(graph_->layer_as<nn::ConvTranspose2d>(decoders_[i]), rng, i == 0 ? 1.0 : 1.4142135623730951);
+    nn::kaiming_normal_init(graph_->layer_as<nn::ConvTranspose2d>(decoders_[i]), rng,
+                            i == 0 ? 1.0 : 1.4142135623730951);
   }
 }
 
@@ -119,11 +130,13 @@ int MapPredictor::padded(int n) const {
   return (n + s - 1) / s * s;
 }
 
-void MapPredictor::encode(std::span<const std::uint8_t> cells, int batch, int height, int width, nn::Tensor& input) const {
+void MapPredictor::encode(std::span<const std::uint8_t> cells, int batch, int height, int width,
+                          nn::Tensor& input) const {
   if (batch < 1 || height < 1 || width < 1 ||
-      cells.size() != static_cast<std::size_t>(batch) * static_cast<std::size_t>(height) * static_cast<std::size_t>(width)) {
-    throw std::invalid_argument(fmt::format("MapPredictor::encode: {} cells for {} maps of {}x{}", cells.size(), batch,
-                                            height, width));
+      cells.size() !=
+          static_cast<std::size_t>(batch) * static_cast<std::size_t>(height) * static_cast<std::size_t>(width)) {
+    throw std::invalid_argument(
+        fmt::format("MapPredictor::encode: {} cells for {} maps of {}x{}", cells.size(), batch, height, width));
   }
   const int ph = padded(height);
   const int pw = padded(width);
@@ -140,7 +153,8 @@ void MapPredictor::encode(std::span<const std::uint8_t> cells, int batch, int he
           case kCellObstacle: channel = 1; break;
           case kCellUnknown: channel = 2; break;
           default:
-            throw std::invalid_argument(fmt::format("MapPredictor::encode: cell value {} at map {} ({}, {})", cells[i], n, x, y));
+            throw std::invalid_argument(
+                fmt::format("MapPredictor::encode: cell value {} at map {} ({}, {})", cells[i], n, x, y));
         }
         input.at(n, y, x, channel) = 1.0f;
       }
@@ -155,7 +169,8 @@ void MapPredictor::valid_mask(int batch, int height, int width, std::vector<std:
   mask.assign(to_size(batch) * to_size(ph) * to_size(pw), 0);
   for (int n = 0; n < batch; ++n) {
     for (int y = 0; y < height; ++y) {
-      std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>((to_size(n) * to_size(ph) + to_size(y)) * to_size(pw)), width, 1);
+      std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>((to_size(n) * to_size(ph) + to_size(y)) * to_size(pw)),
+                  width, 1);
     }
   }
 }
@@ -168,13 +183,16 @@ void MapPredictor::predict(std::span<const std::uint8_t> cells, int batch, int h
                            std::vector<float>& probabilities) {
   encode(cells, batch, height, width, input_);
   const nn::Tensor& logits = forward(input_);
-  probabilities.resize(static_cast<std::size_t>(batch) * static_cast<std::size_t>(height) * static_cast<std::size_t>(width));
+  probabilities.resize(static_cast<std::size_t>(batch) * static_cast<std::size_t>(height) *
+                       static_cast<std::size_t>(width));
   std::size_t i = 0;
   for (int n = 0; n < batch; ++n)
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) probabilities[i++] = nn::sigmoid(logits.at(n, y, x, 0));
 }
 
-nlohmann::json MapPredictor::architecture() const { return {{"config", config_.to_json()}, {"graph", graph_->architecture()}}; }
+nlohmann::json MapPredictor::architecture() const {
+  return {{"config", config_.to_json()}, {"graph", graph_->architecture()}};
+}
 
 }  // namespace surveyor::models

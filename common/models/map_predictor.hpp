@@ -32,7 +32,7 @@ inline constexpr std::uint8_t kCellAgent = 255;  // the agent's cell, free
 
 struct MapPredictorConfig {
   std::vector<int> channels{16, 32, 32, 64, 64, 64, 64, 96, 96, 96, 96};  // c_1..c_L of the encoder
-  std::vector<int> strides{1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1};             // s_1..s_L (1 or 2)
+  std::vector<int> strides{1, 2, 1, 2, 1, 2, 1, 2, 1, 2, 1};              // s_1..s_L (1 or 2)
   int height = 64;  // nominal (padded) input size the graph is checked against; any multiple of
   int width = 64;   // total_stride() works at run time
 
@@ -67,7 +67,8 @@ class MapPredictor {
   // Back-propagates dL/d(logits) (overwritten) through the latest forward.
   void backward(nn::Tensor& grad_logits);
   // P(obstacle) for `batch` maps of cell codes: probabilities [batch][height][width], padding cropped.
-  void predict(std::span<const std::uint8_t> cells, int batch, int height, int width, std::vector<float>& probabilities);
+  void predict(std::span<const std::uint8_t> cells, int batch, int height, int width,
+               std::vector<float>& probabilities);
 
   [[nodiscard]] const MapPredictorConfig& config() const { return config_; }
   [[nodiscard]] nn::Graph& graph() { return *graph_; }

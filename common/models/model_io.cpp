@@ -46,11 +46,13 @@ LoadedModel<Model> load(const std::filesystem::path& path, const char* kind, int
 
 }  // namespace
 
-void save_model(const std::filesystem::path& path, const ActorCritic& model, const nn::Adam* adam, const nn::Metadata& extra) {
+void save_model(const std::filesystem::path& path, const ActorCritic& model, const nn::Adam* adam,
+                const nn::Metadata& extra) {
   save(path, model, "actor_critic", adam, extra);
 }
 
-void save_model(const std::filesystem::path& path, const MapPredictor& model, const nn::Adam* adam, const nn::Metadata& extra) {
+void save_model(const std::filesystem::path& path, const MapPredictor& model, const nn::Adam* adam,
+                const nn::Metadata& extra) {
   save(path, model, "map_predictor", adam, extra);
 }
 

@@ -24,8 +24,8 @@ int Graph::add(std::string name, std::unique_ptr<Layer> layer, std::vector<int> 
   }
   if (layer == nullptr) throw std::invalid_argument(fmt::format("Graph::add({}): null layer", name));
   if (static_cast<int>(inputs.size()) != layer->arity()) {
-    throw std::invalid_argument(fmt::format("Graph::add({}): {} takes {} inputs, got {}", name, layer->kind(),
-                                            layer->arity(), inputs.size()));
+    throw std::invalid_argument(
+        fmt::format("Graph::add({}): {} takes {} inputs, got {}", name, layer->kind(), layer->arity(), inputs.size()));
   }
   std::vector<Shape> input_shapes;
   for (int id : inputs) {
@@ -42,7 +42,8 @@ int Graph::add(std::string name, std::unique_ptr<Layer> layer, std::vector<int> 
   for (const ParameterSpec& spec : layer->parameter_specs()) {
     parameter_indices.push_back(parameters_.add(name + "." + spec.name, spec.shape));
   }
-  nodes_.push_back(Node{std::move(name), std::move(layer), std::move(inputs), shape, std::move(parameter_indices), {}, {}});
+  nodes_.push_back(
+      Node{std::move(name), std::move(layer), std::move(inputs), shape, std::move(parameter_indices), {}, {}});
   return size() - 1;
 }
 
@@ -94,8 +95,8 @@ const Tensor& Graph::forward(const Tensor& input) {
 
 const Tensor& Graph::forward_bytes(std::span<const std::uint8_t> bytes, int batch, Shape shape, float scale) {
   if (bytes.size() != static_cast<std::size_t>(batch) * shape.size()) {
-    throw std::invalid_argument(fmt::format("Graph::forward_bytes: {} bytes for {} samples of {}", bytes.size(),
-                                            batch, shape.str()));
+    throw std::invalid_argument(
+        fmt::format("Graph::forward_bytes: {} bytes for {} samples of {}", bytes.size(), batch, shape.str()));
   }
   byte_input_.resize(batch, shape);
   float* out = byte_input_.data();

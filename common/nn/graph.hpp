@@ -33,7 +33,7 @@ class Graph {
   // are named "<name>.<parameter>". Throws std::invalid_argument on a bad name, id or shape.
   int add(std::string name, std::unique_ptr<Layer> layer, std::vector<int> inputs);
   template <class L>
-    requires std::derived_from<L, Layer>
+  requires std::derived_from<L, Layer>
   int add(std::string name, L layer, std::vector<int> inputs) {
     return add(std::move(name), std::make_unique<L>(std::move(layer)), std::move(inputs));
   }

@@ -25,7 +25,9 @@ struct CacheAlignedAllocator {
   T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
   void deallocate(T* p, std::size_t /*n*/) { ::operator delete(p, kAlignment); }
   template <class U>
-  bool operator==(const CacheAlignedAllocator<U>& /*other*/) const { return true; }
+  bool operator==(const CacheAlignedAllocator<U>& /*other*/) const {
+    return true;
+  }
 };
 
 using AlignedFloats = std::vector<float, CacheAlignedAllocator<float>>;

@@ -11,14 +11,14 @@ namespace surveyor::planning {
 
 struct EpisodeRecord {
   std::string map_id;
-  int steps = 0;                      // steps taken (collisions included)
-  bool success = false;               // target exposure reached within max_steps
-  bool gave_up = false;               // the planner had nothing left to explore before the end
+  int steps = 0;         // steps taken (collisions included)
+  bool success = false;  // target exposure reached within max_steps
+  bool gave_up = false;  // the planner had nothing left to explore before the end
   int collisions = 0;
   double final_exposure = 0.0;
-  std::vector<float> exposure_curve;  // exposure after reset and after every step: [steps + 1]
-  std::vector<Cell> path;             // agent cells, start first: [steps + 1]
-  double decision_seconds = 0.0;      // total wall time spent inside the planner
+  std::vector<float> exposure_curve;          // exposure after reset and after every step: [steps + 1]
+  std::vector<Cell> path;                     // agent cells, start first: [steps + 1]
+  double decision_seconds = 0.0;              // total wall time spent inside the planner
   std::vector<std::uint8_t> final_knowledge;  // the knowledge map at the end: [height * width]
 };
 

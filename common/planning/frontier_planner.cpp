@@ -17,12 +17,9 @@ std::string FrontierPlanner::name() const {
 
 double FrontierPlanner::score(int utility, int cost) const {
   switch (config_.form) {
-    case CostUtilityForm::kLinear:
-      return utility - config_.lambda * cost;
-    case CostUtilityForm::kExp:
-      return utility * std::exp(-config_.lambda * cost);
-    case CostUtilityForm::kRate:
-      return utility / (cost + config_.lambda);
+    case CostUtilityForm::kLinear: return utility - config_.lambda * cost;
+    case CostUtilityForm::kExp: return utility * std::exp(-config_.lambda * cost);
+    case CostUtilityForm::kRate: return utility / (cost + config_.lambda);
   }
   return 0.0;
 }
@@ -72,7 +69,8 @@ int FrontierPlanner::path_utility(const PlannerInput& input, int goal) {
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.compute(k, input.agent);
-  if (config_.commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 && utility(input, previous_goal_) > 0) {
+  if (config_.commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 &&
+      utility(input, previous_goal_) > 0) {
     return field_.first_action_towards(k, Cell{previous_goal_ % k.width(), previous_goal_ / k.width()});
   }
   int best = -1;
@@ -101,7 +99,9 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     // Re-rank the best few by what the whole path would expose, not just its end cell.
     const auto k_top = std::min<std::size_t>(static_cast<std::size_t>(config_.path_gain_top_k), candidates_.size());
     std::partial_sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(k_top), candidates_.end(),
-                      [](const Candidate& a, const Candidate& b) { return a.score > b.score || (a.score == b.score && a.cell < b.cell); });
+                      [](const Candidate& a, const Candidate& b) {
+                        return a.score > b.score || (a.score == b.score && a.cell < b.cell);
+                      });
     best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;

@@ -36,9 +36,9 @@ enum class CostUtilityForm { kLinear, kExp, kRate };
 struct FrontierConfig {
   FrontierMode mode = FrontierMode::kCostUtility;
   CostUtilityForm form = CostUtilityForm::kExp;
-  double lambda = 0.3;     // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
-  bool commit = false;     // keep the goal until reached or worthless instead of re-choosing every step
-  bool all_cells = true;   // candidates: every reachable known free cell (next-best-view), not just frontiers
+  double lambda = 0.3;       // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
+  bool commit = false;       // keep the goal until reached or worthless instead of re-choosing every step
+  bool all_cells = true;     // candidates: every reachable known free cell (next-best-view), not just frontiers
   int path_gain_top_k = 32;  // re-rank this many best goals by the cells their whole path would expose
 };
 
@@ -57,7 +57,7 @@ class FrontierPlanner final : public Planner {
 
  private:
   [[nodiscard]] double score(int utility, int cost) const;
-  void begin_count(const sim::KnowledgeMap& k);    // starts a fresh "each cell once" count
+  void begin_count(const sim::KnowledgeMap& k);      // starts a fresh "each cell once" count
   int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
   int path_utility(const PlannerInput& input, int goal);
 

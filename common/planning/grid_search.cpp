@@ -86,8 +86,10 @@ void DistanceField::path_from_goal(const sim::KnowledgeMap& knowledge, Cell goal
 
 bool is_frontier(const sim::KnowledgeMap& k, int x, int y) {
   if (k.at(x, y) != sim::kFreeValue) return false;
-  return (x > 0 && k.at(x - 1, y) == sim::kUnknownValue) || (x + 1 < k.width() && k.at(x + 1, y) == sim::kUnknownValue) ||
-         (y > 0 && k.at(x, y - 1) == sim::kUnknownValue) || (y + 1 < k.height() && k.at(x, y + 1) == sim::kUnknownValue);
+  return (x > 0 && k.at(x - 1, y) == sim::kUnknownValue) ||
+         (x + 1 < k.width() && k.at(x + 1, y) == sim::kUnknownValue) ||
+         (y > 0 && k.at(x, y - 1) == sim::kUnknownValue) ||
+         (y + 1 < k.height() && k.at(x, y + 1) == sim::kUnknownValue);
 }
 
 }  // namespace surveyor::planning

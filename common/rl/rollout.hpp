@@ -10,12 +10,12 @@
 namespace surveyor::rl {
 
 struct RolloutChunk {
-  std::string actor_id;             // who collected it ("local" in one-process training)
-  std::uint64_t sequence = 0;       // per-actor chunk counter
-  std::uint64_t policy_version = 0; // weights version used for every action of the chunk
-  int num_steps = 0;                // T
-  int num_envs = 0;                 // N
-  int observation_size = 0;         // bytes per observation
+  std::string actor_id;                    // who collected it ("local" in one-process training)
+  std::uint64_t sequence = 0;              // per-actor chunk counter
+  std::uint64_t policy_version = 0;        // weights version used for every action of the chunk
+  int num_steps = 0;                       // T
+  int num_envs = 0;                        // N
+  int observation_size = 0;                // bytes per observation
   std::vector<std::uint8_t> observations;  // [T * N * observation_size], time-major
   std::vector<std::uint8_t> actions;       // [T * N], 0..7
   std::vector<float> log_probs;            // [T * N] log pi_old(a | s)
@@ -26,7 +26,9 @@ struct RolloutChunk {
   std::vector<EpisodeStats> episodes;      // episodes that finished inside the chunk
 
   void resize(int steps, int envs, int obs_size);
-  [[nodiscard]] std::size_t transitions() const { return static_cast<std::size_t>(num_steps) * static_cast<std::size_t>(num_envs); }
+  [[nodiscard]] std::size_t transitions() const {
+    return static_cast<std::size_t>(num_steps) * static_cast<std::size_t>(num_envs);
+  }
 };
 
 }  // namespace surveyor::rl

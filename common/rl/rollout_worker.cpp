@@ -8,11 +8,13 @@ namespace surveyor::rl {
 RolloutWorker::RolloutWorker(std::string actor_id, const VecEnvConfig& env_config, const std::vector<Map>& maps,
                              Policy& policy, std::uint64_t seed)
     : actor_id_(std::move(actor_id)),
-      envs_([&] {
-        VecEnvConfig c = env_config;
-        c.seed = seed;
-        return c;
-      }(), maps),
+      envs_(
+          [&] {
+            VecEnvConfig c = env_config;
+            c.seed = seed;
+            return c;
+          }(),
+          maps),
       policy_(&policy),
       rng_(seed ^ 0xA5A5A5A5DEADBEEFULL) {
   const auto n = static_cast<std::size_t>(envs_.num_envs());

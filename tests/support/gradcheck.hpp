@@ -37,8 +37,8 @@ namespace surveyor::testing {
 inline constexpr double kGradTolerance = 1e-2;
 
 struct GradCheckOptions {
-  double eps = 1e-3;        // nudge
-  double floor = 5e-2;      // denominators never go below this
+  double eps = 1e-3;              // nudge
+  double floor = 5e-2;            // denominators never go below this
   std::size_t max_entries = 400;  // check at most this many entries per tensor (evenly spaced)
 };
 
@@ -73,7 +73,9 @@ inline GradCheckResult check_gradient(std::span<float> values, std::span<const f
                                       const GradCheckOptions& options = {}) {
   GradCheckResult result;
   const std::size_t stride = std::max<std::size_t>(1, values.size() / options.max_entries);
-  auto relative = [&](double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), options.floor}); };
+  auto relative = [&](double a, double b) {
+    return std::abs(a - b) / std::max({std::abs(a), std::abs(b), options.floor});
+  };
   const double base = loss();
   for (std::size_t i = 0; i < values.size(); i += stride) {
     const float saved = values[i];
@@ -147,8 +149,8 @@ inline GradCheckResult check_graph(nn::Graph& graph, nn::Tensor& input, std::uin
   for (std::size_t p = 0; p < store.layout().size(); ++p) {
     const auto& info = store.layout()[p];
     result.merge(check_gradient(store.value(static_cast<int>(p)),
-                                std::span<const float>(param_grads.data() + info.offset, info.size), loss,
-                                info.name, options));
+                                std::span<const float>(param_grads.data() + info.offset, info.size), loss, info.name,
+                                options));
   }
   return result;
 }

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/QR>
 #include <fmt/format.h>
+#include <Eigen/QR>
 
 namespace surveyor::nn {
 namespace {
@@ -43,8 +43,8 @@ void orthogonal(std::span<float> w, int rows, int cols, bool transposed_storage,
   const Eigen::MatrixXd m = wide ? Eigen::MatrixXd(q.transpose()) : q;  // rows x cols
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      const std::size_t index = transposed_storage ? to_size(c) * to_size(rows) + to_size(r)
-                                                   : to_size(r) * to_size(cols) + to_size(c);
+      const std::size_t index =
+          transposed_storage ? to_size(c) * to_size(rows) + to_size(r) : to_size(r) * to_size(cols) + to_size(c);
       w[index] = static_cast<float>(gain * m(r, c));
     }
   }
@@ -52,8 +52,8 @@ void orthogonal(std::span<float> w, int rows, int cols, bool transposed_storage,
 
 void orthogonal_init(Conv2d& layer, double gain, Rng& rng) {
   // stored [K][out]: the transpose of the [out][K] matrix whose rows are the output units
-  orthogonal({layer.weight().value, layer.weight().size}, layer.options().out_channels, layer.patch_size(), true,
-             gain, rng);
+  orthogonal({layer.weight().value, layer.weight().size}, layer.options().out_channels, layer.patch_size(), true, gain,
+             rng);
   zero(layer.bias());
 }
 
@@ -65,8 +65,8 @@ void orthogonal_init(Linear& layer, double gain, Rng& rng) {
 
 void orthogonal_init(ConvTranspose2d& layer, double gain, Rng& rng) {
   // PyTorch views a transposed-conv weight [in][out][k][k] with rows = in; ours is [in][k][k][out]
-  orthogonal({layer.weight().value, layer.weight().size}, layer.options().in_channels, layer.patch_size(), false,
-             gain, rng);
+  orthogonal({layer.weight().value, layer.weight().size}, layer.options().in_channels, layer.patch_size(), false, gain,
+             rng);
   zero(layer.bias());
 }
 

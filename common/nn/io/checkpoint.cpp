@@ -29,14 +29,17 @@ SafetensorsWriter make_writer(const ParameterStore& parameters, const Adam* adam
   }
   if (adam != nullptr) {
     if (adam->size() != parameters.flat_size()) {
-      throw std::invalid_argument(fmt::format("save_checkpoint: Adam of {} floats for parameters of {}", adam->size(),
-                                              parameters.flat_size()));
+      throw std::invalid_argument(
+          fmt::format("save_checkpoint: Adam of {} floats for parameters of {}", adam->size(), parameters.flat_size()));
     }
     writer.set_metadata("optim.step", std::to_string(adam->steps()));
     const AdamConfig& c = adam->config();
-    writer.set_metadata("optim.config", nlohmann::json{{"lr", c.lr}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}}.dump());
-    for (const auto& p : layout) writer.add_f32(std::string(kMomentM) + p.name, shape_of(p), adam->m().subspan(p.offset, p.size));
-    for (const auto& p : layout) writer.add_f32(std::string(kMomentV) + p.name, shape_of(p), adam->v().subspan(p.offset, p.size));
+    writer.set_metadata("optim.config",
+                        nlohmann::json{{"lr", c.lr}, {"beta1", c.beta1}, {"beta2", c.beta2}, {"eps", c.eps}}.dump());
+    for (const auto& p : layout)
+      writer.add_f32(std::string(kMomentM) + p.name, shape_of(p), adam->m().subspan(p.offset, p.size));
+    for (const auto& p : layout)
+      writer.add_f32(std::string(kMomentV) + p.name, shape_of(p), adam->v().subspan(p.offset, p.size));
   }
   return writer;
 }
@@ -54,7 +57,8 @@ void save_checkpoint(const std::filesystem::path& path, const ParameterStore& pa
 
 LoadedCheckpoint load_checkpoint(const SafetensorsReader& file, ParameterStore& parameters, Adam* adam) {
   const auto version = file.metadata().find("surveyor.format_version");
-  if (version == file.metadata().end()) fail(file, "no surveyor.format_version in __metadata__ (not a Surveyor checkpoint)");
+  if (version == file.metadata().end())
+    fail(file, "no surveyor.format_version in __metadata__ (not a Surveyor checkpoint)");
   if (version->second != kCheckpointFormatVersion) {
     fail(file, fmt::format("format version {} (this build reads {})", version->second, kCheckpointFormatVersion));
   }
@@ -63,7 +67,8 @@ LoadedCheckpoint load_checkpoint(const SafetensorsReader& file, ParameterStore& 
     std::string_view name = e.name;
     const bool moment = name.starts_with(kMomentM) || name.starts_with(kMomentV);
     if (moment) name.remove_prefix(kMomentM.size());
-    if (parameters.find(name) < 0) fail(file, fmt::format("unexpected tensor '{}' (the model has no such parameter)", e.name));
+    if (parameters.find(name) < 0)
+      fail(file, fmt::format("unexpected tensor '{}' (the model has no such parameter)", e.name));
   }
   const bool has_optimizer = file.find(std::string(kMomentM) + layout.front().name) != nullptr;
 
@@ -75,8 +80,8 @@ LoadedCheckpoint load_checkpoint(const SafetensorsReader& file, ParameterStore& 
   std::int64_t step = 0;
   if (has_optimizer && adam != nullptr) {
     if (adam->size() != parameters.flat_size()) {
-      throw std::invalid_argument(fmt::format("load_checkpoint: Adam of {} floats for parameters of {}", adam->size(),
-                                              parameters.flat_size()));
+      throw std::invalid_argument(
+          fmt::format("load_checkpoint: Adam of {} floats for parameters of {}", adam->size(), parameters.flat_size()));
     }
     m.assign(parameters.flat_size(), 0.0f);
     v.assign(parameters.flat_size(), 0.0f);
@@ -104,7 +109,9 @@ LoadedCheckpoint load_checkpoint(const std::filesystem::path& path, ParameterSto
   return load_checkpoint(SafetensorsReader::from_file(path), parameters, adam);
 }
 
-Metadata read_checkpoint_metadata(const std::filesystem::path& path) { return SafetensorsReader::from_file(path).metadata(); }
+Metadata read_checkpoint_metadata(const std::filesystem::path& path) {
+  return SafetensorsReader::from_file(path).metadata();
+}
 
 AdamConfig adam_config_from(const Metadata& metadata, const AdamConfig& fallback) {
   const auto it = metadata.find("optim.config");

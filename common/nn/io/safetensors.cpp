@@ -82,7 +82,8 @@ TensorEntry parse_entry(const std::string& name, const nlohmann::json& j, const 
   if (name.empty()) fail(source, "a tensor has an empty name");
   if (!j.is_object()) fail(source, where + ": entry is not an object");
   for (const auto& [key, value] : j.items()) {
-    if (key != "dtype" && key != "shape" && key != "data_offsets") fail(source, fmt::format("{}: unknown key '{}'", where, key));
+    if (key != "dtype" && key != "shape" && key != "data_offsets")
+      fail(source, fmt::format("{}: unknown key '{}'", where, key));
   }
   if (!j.contains("dtype") || !j.at("dtype").is_string()) fail(source, where + ": missing or non-string dtype");
   if (!j.contains("shape") || !j.at("shape").is_array()) fail(source, where + ": missing or non-array shape");
@@ -96,21 +97,24 @@ TensorEntry parse_entry(const std::string& name, const nlohmann::json& j, const 
   if (it == kDTypes.end()) fail(source, fmt::format("{}: unknown dtype '{}'", where, dtype));
   e.dtype = it->dtype;
   for (const auto& d : j.at("shape")) {
-    if (!d.is_number_integer() || d.get<std::int64_t>() < 0) fail(source, where + ": shape entries must be integers >= 0");
+    if (!d.is_number_integer() || d.get<std::int64_t>() < 0)
+      fail(source, where + ": shape entries must be integers >= 0");
     e.shape.push_back(d.get<std::int64_t>());
   }
   for (const auto& o : j.at("data_offsets")) {
-    if (!o.is_number_integer() || o.get<std::int64_t>() < 0) fail(source, where + ": data_offsets must be integers >= 0");
+    if (!o.is_number_integer() || o.get<std::int64_t>() < 0)
+      fail(source, where + ": data_offsets must be integers >= 0");
   }
   e.begin = j.at("data_offsets")[0].get<std::size_t>();
   e.end = j.at("data_offsets")[1].get<std::size_t>();
-  if (e.end < e.begin) fail(source, fmt::format("{}: data_offsets [{}, {}] end before they begin", where, e.begin, e.end));
+  if (e.end < e.begin)
+    fail(source, fmt::format("{}: data_offsets [{}, {}] end before they begin", where, e.begin, e.end));
   const std::int64_t n = element_count(e.shape);
   if (n < 0) fail(source, fmt::format("{}: shape {} is too large", where, shape_string(e.shape)));
   const std::size_t expected = static_cast<std::size_t>(n) * info(e.dtype).size;
   if (e.end - e.begin != expected) {
-    fail(source, fmt::format("{}: data_offsets [{}, {}] hold {} bytes but shape {} of {} needs {}", where, e.begin, e.end,
-                             e.end - e.begin, shape_string(e.shape), dtype, expected));
+    fail(source, fmt::format("{}: data_offsets [{}, {}] hold {} bytes but shape {} of {} needs {}", where, e.begin,
+                             e.end, e.end - e.begin, shape_string(e.shape), dtype, expected));
   }
   return e;
 }
@@ -121,9 +125,7 @@ std::string_view dtype_name(DType dtype) { return info(dtype).name; }
 std::size_t dtype_size(DType dtype) { return info(dtype).size; }
 std::int64_t TensorEntry::elements() const { return element_count(shape); }
 
-std::string shape_string(std::span<const std::int64_t> shape) {
-  return fmt::format("[{}]", fmt::join(shape, ", "));
-}
+std::string shape_string(std::span<const std::int64_t> shape) { return fmt::format("[{}]", fmt::join(shape, ", ")); }
 
 SafetensorsReader::SafetensorsReader(std::string bytes, std::string source)
     : source_(std::move(source)), bytes_(std::move(bytes)) {
@@ -168,8 +170,8 @@ SafetensorsReader::SafetensorsReader(std::string bytes, std::string source)
                                 e.end, previous->name, cursor));
     }
     if (e.begin > cursor) {
-      fail(source_, fmt::format("tensor '{}': data_offsets begin at {} leaving a gap after byte {}", e.name, e.begin,
-                                cursor));
+      fail(source_,
+           fmt::format("tensor '{}': data_offsets begin at {} leaving a gap after byte {}", e.name, e.begin, cursor));
     }
     cursor = e.end;
     previous = &e;
@@ -195,29 +197,35 @@ std::span<const std::byte> SafetensorsReader::bytes(const TensorEntry& entry) co
   return {reinterpret_cast<const std::byte*>(bytes_.data()) + data_begin_ + entry.begin, entry.end - entry.begin};
 }
 
-void SafetensorsReader::read_f32(std::string_view name, std::span<const std::int64_t> shape, std::span<float> out) const {
+void SafetensorsReader::read_f32(std::string_view name, std::span<const std::int64_t> shape,
+                                 std::span<float> out) const {
   const TensorEntry* e = find(name);
   if (e == nullptr) fail(source_, fmt::format("tensor '{}' is missing", name));
   if (e->dtype != DType::kF32) {
     fail(source_, fmt::format("tensor '{}' has dtype {}, expected F32", name, dtype_name(e->dtype)));
   }
   if (!std::equal(e->shape.begin(), e->shape.end(), shape.begin(), shape.end())) {
-    fail(source_, fmt::format("tensor '{}' has shape {}, expected {}", name, shape_string(e->shape), shape_string(shape)));
+    fail(source_,
+         fmt::format("tensor '{}' has shape {}, expected {}", name, shape_string(e->shape), shape_string(shape)));
   }
   if (out.size() != static_cast<std::size_t>(e->elements())) {
-    throw std::invalid_argument(fmt::format("read_f32({}): output holds {} floats, tensor {}", name, out.size(), e->elements()));
+    throw std::invalid_argument(
+        fmt::format("read_f32({}): output holds {} floats, tensor {}", name, out.size(), e->elements()));
   }
   std::memcpy(out.data(), bytes(*e).data(), out.size_bytes());
 }
 
 std::vector<float> SafetensorsReader::read_f32(std::string_view name, std::span<const std::int64_t> shape) const {
-  std::vector<float> out(static_cast<std::size_t>(std::max<std::int64_t>(0, element_count({shape.begin(), shape.end()}))));
+  std::vector<float> out(
+      static_cast<std::size_t>(std::max<std::int64_t>(0, element_count({shape.begin(), shape.end()}))));
   read_f32(name, shape, out);
   return out;
 }
 
-void SafetensorsWriter::add(std::string name, DType dtype, std::vector<std::int64_t> shape, std::span<const std::byte> data) {
-  if (name.empty() || name == "__metadata__") throw std::invalid_argument(fmt::format("safetensors: bad tensor name '{}'", name));
+void SafetensorsWriter::add(std::string name, DType dtype, std::vector<std::int64_t> shape,
+                            std::span<const std::byte> data) {
+  if (name.empty() || name == "__metadata__")
+    throw std::invalid_argument(fmt::format("safetensors: bad tensor name '{}'", name));
   for (const auto& t : tensors_) {
     if (t.entry.name == name) throw std::invalid_argument(fmt::format("safetensors: duplicate tensor '{}'", name));
   }
@@ -239,8 +247,8 @@ std::string SafetensorsWriter::serialize() const {
   nlohmann::json header = nlohmann::json::object();
   if (!metadata_.empty()) header["__metadata__"] = metadata_;
   for (const auto& t : tensors_) {
-    header[t.entry.name] = {{"dtype", dtype_name(t.entry.dtype)}, {"shape", t.entry.shape},
-                            {"data_offsets", {t.entry.begin, t.entry.end}}};
+    header[t.entry.name] = {
+        {"dtype", dtype_name(t.entry.dtype)}, {"shape", t.entry.shape}, {"data_offsets", {t.entry.begin, t.entry.end}}};
   }
   std::string text = header.dump();
   while ((8 + text.size()) % 8 != 0) text.push_back(' ');  // data starts 8-byte aligned, as the reference does

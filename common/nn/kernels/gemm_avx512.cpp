@@ -54,9 +54,9 @@ struct RowsTileArgs {
   std::ptrdiff_t ldb;
   float* c;  // C at the tile's top-left
   std::ptrdiff_t ldc;
-  __mmask16 tail;      // valid lanes of the last vector
-  const float* bias;   // at column n0, or null
-  bool load_c;         // add the existing C (accumulating or a later k pass)
+  __mmask16 tail;     // valid lanes of the last vector
+  const float* bias;  // at column n0, or null
+  bool load_c;        // add the existing C (accumulating or a later k pass)
   bool relu;
 };
 
@@ -161,9 +161,9 @@ constexpr std::array<AtBKernel, 12> at_b_kernels_for(std::index_sequence<R...>) 
 }
 constexpr auto kRows = std::make_index_sequence<12>{};
 const std::array<std::array<RowsKernel, 12>, 4> kRowsKernels{rows_kernels_for<1>(kRows), rows_kernels_for<2>(kRows),
-                                                              rows_kernels_for<3>(kRows), rows_kernels_for<4>(kRows)};
+                                                             rows_kernels_for<3>(kRows), rows_kernels_for<4>(kRows)};
 const std::array<std::array<AtBKernel, 12>, 4> kAtBKernels{at_b_kernels_for<1>(kRows), at_b_kernels_for<2>(kRows),
-                                                            at_b_kernels_for<3>(kRows), at_b_kernels_for<4>(kRows)};
+                                                           at_b_kernels_for<3>(kRows), at_b_kernels_for<4>(kRows)};
 
 // Columns [n0, n0 + 16 * nv) of the next tile strip: nv vectors, the last one masked to what is left.
 struct ColumnStrip {
@@ -218,9 +218,16 @@ void gemm_rows(int m, int n, const SegmentedRows& a, StridedMatrix b, float* c, 
       for (int n0 = 0; n0 < n; n0 += kLanes * kRowsTileVectors) {
         const ColumnStrip strip = column_strip(n - n0, kRowsTileVectors);
         const int max_rows = kMaxRows[static_cast<std::size_t>(strip.nv - 1)];
-        RowsTileArgs args{nullptr,   a.seg_stride, b.data + n0, b.ld,  nullptr,
-                          ldc,       strip.tail,   last && epilogue.bias ? epilogue.bias + n0 : nullptr,
-                          !first || epilogue.accumulate, last && epilogue.relu};
+        RowsTileArgs args{nullptr,
+                          a.seg_stride,
+                          b.data + n0,
+                          b.ld,
+                          nullptr,
+                          ldc,
+                          strip.tail,
+                          last && epilogue.bias ? epilogue.bias + n0 : nullptr,
+                          !first || epilogue.accumulate,
+                          last && epilogue.relu};
         for (int i0 = m0; i0 < m_end; i0 += max_rows) {
           const int rows = std::min(max_rows, m_end - i0);
           args.a_rows = a.rows + i0;
@@ -245,8 +252,8 @@ void gemm_at_b(int m, int n, int k, IndirectRows a, IndirectRows b, float* c, st
       const int max_rows = kMaxRows[static_cast<std::size_t>(strip.nv - 1)];
       for (int i0 = 0; i0 < m; i0 += max_rows) {
         const int rows = std::min(max_rows, m - i0);
-        const AtBTileArgs args{klen,     a.rows + k0, a.offset + i0, b.rows + k0, b.offset + n0,
-                               c + i0 * ldc + n0, ldc, strip.tail, k0 > 0 || accumulate};
+        const AtBTileArgs args{klen, a.rows + k0, a.offset + i0,       b.rows + k0, b.offset + n0, c + i0 * ldc + n0,
+                               ldc,  strip.tail,  k0 > 0 || accumulate};
         kAtBKernels[static_cast<std::size_t>(strip.nv - 1)][static_cast<std::size_t>(rows - 1)](args);
       }
     }
@@ -299,8 +306,8 @@ void transpose_8x8(const float* src, std::ptrdiff_t ld_src, float* dst, std::ptr
   }
   __m256 u[8];
   for (int i = 0; i < 8; i += 4) {
-    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));      // a0 b0 c0 d0 | a4 b4 c4 d4
-    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));  // a1 b1 c1 d1 | a5 ...
+    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));          // a0 b0 c0 d0 | a4 b4 c4 d4
+    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));      // a1 b1 c1 d1 | a5 ...
     u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));  // a2 ... | a6 ...
     u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));  // a3 ... | a7 ...
   }
@@ -323,7 +330,8 @@ void transpose(const float* src, int rows, int cols, std::ptrdiff_t ld_src, floa
       const int r8 = r0 + (r1 - r0) / 8 * 8;  // the part of the tile covered by whole 8 x 8 blocks
       const int c8 = c0 + (c1 - c0) / 8 * 8;
       for (int r = r0; r < r8; r += 8)
-        for (int col = c0; col < c8; col += 8) transpose_8x8(src + r * ld_src + col, ld_src, dst + col * ld_dst + r, ld_dst);
+        for (int col = c0; col < c8; col += 8)
+          transpose_8x8(src + r * ld_src + col, ld_src, dst + col * ld_dst + r, ld_dst);
       transpose_scalar(src, r0, r8, c8, c1, ld_src, dst, ld_dst);
       transpose_scalar(src, r8, r1, c0, c1, ld_src, dst, ld_dst);
 #else

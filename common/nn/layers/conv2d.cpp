@@ -44,8 +44,8 @@ Conv2d::Conv2d(const Conv2dOptions& options) : options_(options) {
   if (options.in_channels < 1 || options.out_channels < 1 || options.kernel < 1 || options.stride < 1 ||
       options.padding < 0) {
     throw std::invalid_argument(fmt::format("Conv2d: bad options in={} out={} kernel={} stride={} padding={}",
-                                            options.in_channels, options.out_channels, options.kernel,
-                                            options.stride, options.padding));
+                                            options.in_channels, options.out_channels, options.kernel, options.stride,
+                                            options.padding));
   }
 }
 
@@ -58,8 +58,8 @@ nlohmann::json Conv2d::config() const {
 Shape Conv2d::output_shape(std::span<const Shape> inputs) const {
   const Shape& in = inputs[0];
   if (in.c != options_.in_channels) {
-    throw std::invalid_argument(fmt::format("Conv2d: input {} has {} channels, expected {}", in.str(), in.c,
-                                            options_.in_channels));
+    throw std::invalid_argument(
+        fmt::format("Conv2d: input {} has {} channels, expected {}", in.str(), in.c, options_.in_channels));
   }
   const int span_h = in.h + 2 * options_.padding;
   const int span_w = in.w + 2 * options_.padding;
@@ -97,7 +97,8 @@ void Conv2d::prepare_rows(const Tensor& input, const Geometry& g, ThreadPool& po
   const float* src = input.data();
   if (pad > 0) {
     padded_.resize(g.batch, {g.src_h, g.src_w, c});
-    pool.parallel_for(g.batch, [&](int n, int) { pad_sample(input.sample(n), g.in_h, g.in_w, c, pad, padded_.sample(n)); });
+    pool.parallel_for(g.batch,
+                      [&](int n, int) { pad_sample(input.sample(n), g.in_h, g.in_w, c, pad, padded_.sample(n)); });
     src = padded_.data();
   }
   rows_base_ = src;
@@ -137,10 +138,12 @@ void Conv2d::backward(std::span<const Tensor* const> inputs, const Tensor& outpu
                       std::span<const GradTarget> grad_inputs, ThreadPool& pool) {
   const Geometry g = geometry(*inputs[0]);
   // dL/dz = dL/dy * relu'(z), with relu'(z) = [y > 0]
-  if (options_.activation == Activation::kRelu) relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
+  if (options_.activation == Activation::kRelu)
+    relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
   const int cout = options_.out_channels;
   grad_rows_.resize(static_cast<std::size_t>(g.positions()));
-  for (std::size_t p = 0; p < grad_rows_.size(); ++p) grad_rows_[p] = grad_output.data() + p * static_cast<std::size_t>(cout);
+  for (std::size_t p = 0; p < grad_rows_.size(); ++p)
+    grad_rows_[p] = grad_output.data() + p * static_cast<std::size_t>(cout);
   weight_grads(g, grad_output, pool);
   if (!grad_inputs.empty() && grad_inputs[0].tensor != nullptr) input_grads(g, grad_output, grad_inputs[0], pool);
 }
@@ -172,8 +175,7 @@ void Conv2d::weight_grads(const Geometry& g, const Tensor& /*grad_output*/, Thre
   reduce_partials(pool, partials_.data() + weight_size, tasks, stride, bias_.grad, static_cast<std::size_t>(cout));
 }
 
-void Conv2d::input_grads(const Geometry& g, const Tensor& /*grad_output*/, const GradTarget& target,
-                         ThreadPool& pool) {
+void Conv2d::input_grads(const Geometry& g, const Tensor& /*grad_output*/, const GradTarget& target, ThreadPool& pool) {
   const int cin = options_.in_channels;
   const int cout = options_.out_channels;
   const int k_total = patch_size();
@@ -199,42 +201,45 @@ void Conv2d::input_grads(const Geometry& g, const Tensor& /*grad_output*/, const
   scratch_.resize(static_cast<std::size_t>(pool.threads()));
   pool.parallel_for(block_count(static_cast<std::size_t>(g.batch), static_cast<std::size_t>(samples_per_task)),
                     [&](int task, int worker) {
-    const int n0 = task * samples_per_task;
-    const int n1 = std::min(g.batch, n0 + samples_per_task);
-    if (clear_first) {
-      std::fill_n(dst_base + static_cast<std::size_t>(n0) * src_sample,
-                  static_cast<std::size_t>(n1 - n0) * src_sample, 0.0f);
-    }
-    AlignedFloats& col = scratch_[static_cast<std::size_t>(worker)];
-    col.resize(static_cast<std::size_t>(kColRows) * static_cast<std::size_t>(k_total));
-    for (int p0 = n0 * per_sample; p0 < n1 * per_sample; p0 += kColRows) {
-      const int len = std::min(kColRows, n1 * per_sample - p0);
-      // dL/dpatch[p][k] = sum_o dL/dz[p][o] * w[k][o]
-      const kernels::SegmentedRows grads{grad_rows_.data() + p0, cout, 1, 0};
-      kernels::gemm_rows(len, k_total, grads, {weight_t_.data(), k_total}, col.data(), k_total, {});
-      for (int r = 0; r < len; ++r) {
-        // Each patch element is one input element: dL/dx[i] = sum over patches holding i of dL/dpatch.
-        float* to = dst_base + (patch_rows_[static_cast<std::size_t>(p0 + r)] - rows_base_);
-        const float* from = col.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k_total);
-        for (int ky = 0; ky < options_.kernel; ++ky, to += row_stride, from += run) {
-          for (int i = 0; i < run; ++i) to[i] += from[i];
-        }
-      }
-    }
-    if (pad == 0) return;
-    const std::size_t count = static_cast<std::size_t>(g.in_w) * static_cast<std::size_t>(cin);
-    for (int n = n0; n < n1; ++n) {
-      for (int y = 0; y < g.in_h; ++y) {
-        const float* from = padded_grad_.sample(n) + (to_size(y + pad) * to_size(g.src_w) + to_size(pad)) * to_size(cin);
-        float* to = grad_input.sample(n) + static_cast<std::size_t>(y) * count;
-        if (target.accumulate) {
-          for (std::size_t i = 0; i < count; ++i) to[i] += from[i];
-        } else {
-          std::copy_n(from, count, to);
-        }
-      }
-    }
-  });
+                      const int n0 = task * samples_per_task;
+                      const int n1 = std::min(g.batch, n0 + samples_per_task);
+                      if (clear_first) {
+                        std::fill_n(dst_base + static_cast<std::size_t>(n0) * src_sample,
+                                    static_cast<std::size_t>(n1 - n0) * src_sample, 0.0f);
+                      }
+                      AlignedFloats& col = scratch_[static_cast<std::size_t>(worker)];
+                      col.resize(static_cast<std::size_t>(kColRows) * static_cast<std::size_t>(k_total));
+                      for (int p0 = n0 * per_sample; p0 < n1 * per_sample; p0 += kColRows) {
+                        const int len = std::min(kColRows, n1 * per_sample - p0);
+                        // dL/dpatch[p][k] = sum_o dL/dz[p][o] * w[k][o]
+                        const kernels::SegmentedRows grads{grad_rows_.data() + p0, cout, 1, 0};
+                        kernels::gemm_rows(len, k_total, grads, {weight_t_.data(), k_total}, col.data(), k_total, {});
+                        for (int r = 0; r < len; ++r) {
+                          // Each patch element is one input element: dL/dx[i] = sum over patches holding i of
+                          // dL/dpatch.
+                          float* to = dst_base + (patch_rows_[static_cast<std::size_t>(p0 + r)] - rows_base_);
+                          const float* from =
+                              col.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k_total);
+                          for (int ky = 0; ky < options_.kernel; ++ky, to += row_stride, from += run) {
+                            for (int i = 0; i < run; ++i) to[i] += from[i];
+                          }
+                        }
+                      }
+                      if (pad == 0) return;
+                      const std::size_t count = static_cast<std::size_t>(g.in_w) * static_cast<std::size_t>(cin);
+                      for (int n = n0; n < n1; ++n) {
+                        for (int y = 0; y < g.in_h; ++y) {
+                          const float* from = padded_grad_.sample(n) +
+                                              (to_size(y + pad) * to_size(g.src_w) + to_size(pad)) * to_size(cin);
+                          float* to = grad_input.sample(n) + static_cast<std::size_t>(y) * count;
+                          if (target.accumulate) {
+                            for (std::size_t i = 0; i < count; ++i) to[i] += from[i];
+                          } else {
+                            std::copy_n(from, count, to);
+                          }
+                        }
+                      }
+                    });
 }
 
 }  // namespace surveyor::nn

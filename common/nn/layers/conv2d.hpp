@@ -16,7 +16,7 @@ struct Conv2dOptions {
   int out_channels = 1;
   int kernel = 3;
   int stride = 1;
-  int padding = 0;                           // zeros on every side
+  int padding = 0;                            // zeros on every side
   Activation activation = Activation::kNone;  // kRelu fuses max(0, .) into the output write
 };
 
@@ -57,7 +57,7 @@ class Conv2d final : public Layer {
   ParameterSlot bias_;    // [out]
 
   // Cached by forward for backward:
-  Tensor padded_;                        // [batch][in_h + 2p][in_w + 2p][in] (only when padding > 0)
+  Tensor padded_;                         // [batch][in_h + 2p][in_w + 2p][in] (only when padding > 0)
   std::vector<const float*> patch_rows_;  // [positions]: top-left of each output position's patch
   const float* rows_base_ = nullptr;      // the tensor patch_rows_ point into (padded_ or the input)
   // Backward scratch:

@@ -12,36 +12,39 @@
 namespace surveyor::nn {
 namespace {
 
-constexpr int kColRows = 64;              // input pixels whose patches are computed, then scattered, at once
-constexpr int kSamplePositions = 2048;    // input pixels per forward task (whole samples: disjoint canvases)
-constexpr std::size_t kGradRows = 1024;   // input pixels per weight-gradient task
-constexpr std::size_t kInputRows = 192;   // input pixels per input-gradient task
-constexpr std::size_t kBiasRows = 4096;   // output pixels per bias-gradient task
+constexpr int kColRows = 64;             // input pixels whose patches are computed, then scattered, at once
+constexpr int kSamplePositions = 2048;   // input pixels per forward task (whole samples: disjoint canvases)
+constexpr std::size_t kGradRows = 1024;  // input pixels per weight-gradient task
+constexpr std::size_t kInputRows = 192;  // input pixels per input-gradient task
+constexpr std::size_t kBiasRows = 4096;  // output pixels per bias-gradient task
 
 }  // namespace
 
 ConvTranspose2d::ConvTranspose2d(const ConvTranspose2dOptions& options) : options_(options) {
   if (options.in_channels < 1 || options.out_channels < 1 || options.kernel < 1 || options.stride < 1 ||
       options.padding < 0 || options.output_padding < 0 || options.output_padding >= options.stride) {
-    throw std::invalid_argument(fmt::format(
-        "ConvTranspose2d: bad options in={} out={} kernel={} stride={} padding={} output_padding={}",
-        options.in_channels, options.out_channels, options.kernel, options.stride, options.padding,
-        options.output_padding));
+    throw std::invalid_argument(
+        fmt::format("ConvTranspose2d: bad options in={} out={} kernel={} stride={} padding={} output_padding={}",
+                    options.in_channels, options.out_channels, options.kernel, options.stride, options.padding,
+                    options.output_padding));
   }
 }
 
 nlohmann::json ConvTranspose2d::config() const {
-  return {{"in_channels", options_.in_channels},       {"out_channels", options_.out_channels},
-          {"kernel", options_.kernel},                 {"stride", options_.stride},
-          {"padding", options_.padding},               {"output_padding", options_.output_padding},
+  return {{"in_channels", options_.in_channels},
+          {"out_channels", options_.out_channels},
+          {"kernel", options_.kernel},
+          {"stride", options_.stride},
+          {"padding", options_.padding},
+          {"output_padding", options_.output_padding},
           {"relu", options_.activation == Activation::kRelu}};
 }
 
 Shape ConvTranspose2d::output_shape(std::span<const Shape> inputs) const {
   const Shape& in = inputs[0];
   if (in.c != options_.in_channels) {
-    throw std::invalid_argument(fmt::format("ConvTranspose2d: input {} has {} channels, expected {}", in.str(),
-                                            in.c, options_.in_channels));
+    throw std::invalid_argument(
+        fmt::format("ConvTranspose2d: input {} has {} channels, expected {}", in.str(), in.c, options_.in_channels));
   }
   const int extra = options_.kernel + options_.output_padding - 2 * options_.padding;
   const Shape out{(in.h - 1) * options_.stride + extra, (in.w - 1) * options_.stride + extra, options_.out_channels};
@@ -70,7 +73,12 @@ ConvTranspose2d::Geometry ConvTranspose2d::geometry(const Tensor& input) const {
   const Shape out = output_shape(std::span<const Shape>(&in, 1));
   const int reach_h = (in.h - 1) * options_.stride + options_.kernel;  // rows the patches touch
   const int reach_w = (in.w - 1) * options_.stride + options_.kernel;
-  return {input.batch(), in.h, in.w, out.h, out.w, std::max(reach_h, out.h + options_.padding),
+  return {input.batch(),
+          in.h,
+          in.w,
+          out.h,
+          out.w,
+          std::max(reach_h, out.h + options_.padding),
           std::max(reach_w, out.w + options_.padding)};
 }
 
@@ -100,7 +108,8 @@ void ConvTranspose2d::forward(std::span<const Tensor* const> inputs, Tensor& out
   output.resize(g.batch, {g.out_h, g.out_w, cout});
   prepare_canvas_rows(g);
   input_rows_.resize(static_cast<std::size_t>(g.positions()));
-  for (std::size_t p = 0; p < input_rows_.size(); ++p) input_rows_[p] = input.data() + p * static_cast<std::size_t>(cin);
+  for (std::size_t p = 0; p < input_rows_.size(); ++p)
+    input_rows_[p] = input.data() + p * static_cast<std::size_t>(cin);
 
   const std::ptrdiff_t row_stride = static_cast<std::ptrdiff_t>(g.canvas_w) * cout;
   const int per_sample = g.in_h * g.in_w;
@@ -109,38 +118,40 @@ void ConvTranspose2d::forward(std::span<const Tensor* const> inputs, Tensor& out
   scratch_.resize(static_cast<std::size_t>(pool.threads()));
   pool.parallel_for(block_count(static_cast<std::size_t>(g.batch), static_cast<std::size_t>(samples_per_task)),
                     [&](int task, int worker) {
-    const int n0 = task * samples_per_task;
-    const int n1 = std::min(g.batch, n0 + samples_per_task);
-    std::fill_n(canvas_.sample(n0), static_cast<std::size_t>(n1 - n0) * canvas_.sample_size(), 0.0f);
-    AlignedFloats& col = scratch_[static_cast<std::size_t>(worker)];
-    col.resize(static_cast<std::size_t>(kColRows) * static_cast<std::size_t>(k_total));
-    for (int p0 = n0 * per_sample; p0 < n1 * per_sample; p0 += kColRows) {
-      const int len = std::min(kColRows, n1 * per_sample - p0);
-      // patch[p][k] = sum_i x[p][i] * w[i][k]
-      kernels::gemm_rows(len, k_total, {input_rows_.data() + p0, cin, 1, 0}, {weight_.value, k_total}, col.data(),
-                         k_total, {});
-      for (int r = 0; r < len; ++r) {
-        float* to = canvas_rows_[static_cast<std::size_t>(p0 + r)];
-        const float* from = col.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k_total);
-        for (int ky = 0; ky < options_.kernel; ++ky, to += row_stride, from += run) {
-          for (int i = 0; i < run; ++i) to[i] += from[i];
-        }
-      }
-    }
-    // y[n][y][x][o] = act(canvas[n][y + pad][x + pad][o] + b[o])
-    for (int n = n0; n < n1; ++n) {
-      for (int y = 0; y < g.out_h; ++y) {
-        const float* from = canvas_.sample(n) + (to_size(y + pad) * to_size(g.canvas_w) + to_size(pad)) * to_size(cout);
-        float* to = output.sample(n) + to_size(y) * to_size(g.out_w) * to_size(cout);
-        for (int x = 0; x < g.out_w; ++x, from += cout, to += cout) {
-          for (int o = 0; o < cout; ++o) {
-            const float v = from[o] + bias_.value[o];
-            to[o] = relu ? std::max(v, 0.0f) : v;
-          }
-        }
-      }
-    }
-  });
+                      const int n0 = task * samples_per_task;
+                      const int n1 = std::min(g.batch, n0 + samples_per_task);
+                      std::fill_n(canvas_.sample(n0), static_cast<std::size_t>(n1 - n0) * canvas_.sample_size(), 0.0f);
+                      AlignedFloats& col = scratch_[static_cast<std::size_t>(worker)];
+                      col.resize(static_cast<std::size_t>(kColRows) * static_cast<std::size_t>(k_total));
+                      for (int p0 = n0 * per_sample; p0 < n1 * per_sample; p0 += kColRows) {
+                        const int len = std::min(kColRows, n1 * per_sample - p0);
+                        // patch[p][k] = sum_i x[p][i] * w[i][k]
+                        kernels::gemm_rows(len, k_total, {input_rows_.data() + p0, cin, 1, 0}, {weight_.value, k_total},
+                                           col.data(), k_total, {});
+                        for (int r = 0; r < len; ++r) {
+                          float* to = canvas_rows_[static_cast<std::size_t>(p0 + r)];
+                          const float* from =
+                              col.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k_total);
+                          for (int ky = 0; ky < options_.kernel; ++ky, to += row_stride, from += run) {
+                            for (int i = 0; i < run; ++i) to[i] += from[i];
+                          }
+                        }
+                      }
+                      // y[n][y][x][o] = act(canvas[n][y + pad][x + pad][o] + b[o])
+                      for (int n = n0; n < n1; ++n) {
+                        for (int y = 0; y < g.out_h; ++y) {
+                          const float* from = canvas_.sample(n) +
+                                              (to_size(y + pad) * to_size(g.canvas_w) + to_size(pad)) * to_size(cout);
+                          float* to = output.sample(n) + to_size(y) * to_size(g.out_w) * to_size(cout);
+                          for (int x = 0; x < g.out_w; ++x, from += cout, to += cout) {
+                            for (int o = 0; o < cout; ++o) {
+                              const float v = from[o] + bias_.value[o];
+                              to[o] = relu ? std::max(v, 0.0f) : v;
+                            }
+                          }
+                        }
+                      }
+                    });
 }
 
 void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tensor& output, Tensor& grad_output,
@@ -153,7 +164,8 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
   const int run = options_.kernel * cout;
   const int pad = options_.padding;
   // dL/dz = dL/dy * relu'(z), with relu'(z) = [y > 0]
-  if (options_.activation == Activation::kRelu) relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
+  if (options_.activation == Activation::kRelu)
+    relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
 
   // The gradient canvas: dL/dy placed where the output was cropped from, zero elsewhere (cropped-away
   // canvas cells did not influence the loss).
@@ -169,7 +181,8 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
   });
   const std::ptrdiff_t row_stride = static_cast<std::ptrdiff_t>(g.canvas_w) * cout;
   input_rows_.resize(static_cast<std::size_t>(g.positions()));
-  for (std::size_t p = 0; p < input_rows_.size(); ++p) input_rows_[p] = input.data() + p * static_cast<std::size_t>(cin);
+  for (std::size_t p = 0; p < input_rows_.size(); ++p)
+    input_rows_[p] = input.data() + p * static_cast<std::size_t>(cin);
 
   // dL/db[o] = sum over output pixels q of dL/dz[q][o]
   const std::size_t out_pixels = to_size(g.batch) * to_size(g.out_h) * to_size(g.out_w);
@@ -186,15 +199,16 @@ void ConvTranspose2d::backward(std::span<const Tensor* const> inputs, const Tens
       for (int o = 0; o < cout; ++o) db[o] += dz[o];
     }
   });
-  reduce_partials(pool, bias_parts, bias_tasks, static_cast<std::size_t>(cout), bias_.grad, static_cast<std::size_t>(cout));
+  reduce_partials(pool, bias_parts, bias_tasks, static_cast<std::size_t>(cout), bias_.grad,
+                  static_cast<std::size_t>(cout));
 
   // dL/dw[i][k] = sum_p x[p][i] * dL/dpatch[p][k], kernel row by kernel row
   parallel_blocks(pool, input_rows_.size(), kGradRows, [&](std::size_t begin, std::size_t end, int) {
     float* part = partials_.data() + begin / kGradRows * weight_size;
     for (int ky = 0; ky < options_.kernel; ++ky) {
       kernels::gemm_at_b(cin, run, static_cast<int>(end - begin), {input_rows_.data() + begin, 0},
-                         {canvas_rows_.data() + begin, ky * row_stride}, part + to_size(ky) * to_size(run),
-                         k_total, false);
+                         {canvas_rows_.data() + begin, ky * row_stride}, part + to_size(ky) * to_size(run), k_total,
+                         false);
     }
   });
   reduce_partials(pool, partials_.data(), weight_tasks, weight_size, weight_.grad, weight_size);

@@ -61,12 +61,12 @@ class ConvTranspose2d final : public Layer {
   ParameterSlot bias_;    // [out]
 
   // Scratch (forward builds the output in canvas_; backward reuses it for the gradient canvas):
-  Tensor canvas_;                          // [batch][canvas_h][canvas_w][out]
-  std::vector<const float*> input_rows_;   // [positions]: pixels of the input
-  std::vector<float*> canvas_rows_;        // [positions]: patch origins in canvas_
-  AlignedFloats weight_t_;                 // [kernel * kernel * out][in]
-  AlignedFloats partials_;                 // per-task weight [tasks][in * K] then bias [tasks][out] gradients
-  std::vector<AlignedFloats> scratch_;     // per worker: patch block [rows][K]
+  Tensor canvas_;                         // [batch][canvas_h][canvas_w][out]
+  std::vector<const float*> input_rows_;  // [positions]: pixels of the input
+  std::vector<float*> canvas_rows_;       // [positions]: patch origins in canvas_
+  AlignedFloats weight_t_;                // [kernel * kernel * out][in]
+  AlignedFloats partials_;                // per-task weight [tasks][in * K] then bias [tasks][out] gradients
+  std::vector<AlignedFloats> scratch_;    // per worker: patch block [rows][K]
 };
 
 }  // namespace surveyor::nn

@@ -42,9 +42,9 @@ class Layer {
  public:
   virtual ~Layer() = default;
 
-  [[nodiscard]] virtual std::string kind() const = 0;         // "conv2d", "linear", ...
-  [[nodiscard]] virtual nlohmann::json config() const = 0;    // hyperparameters, for the architecture record
-  [[nodiscard]] virtual int arity() const { return 1; }       // number of inputs
+  [[nodiscard]] virtual std::string kind() const = 0;       // "conv2d", "linear", ...
+  [[nodiscard]] virtual nlohmann::json config() const = 0;  // hyperparameters, for the architecture record
+  [[nodiscard]] virtual int arity() const { return 1; }     // number of inputs
   // Per-sample output shape for these input shapes; throws std::invalid_argument naming the layer if they
   // do not fit.
   [[nodiscard]] virtual Shape output_shape(std::span<const Shape> inputs) const = 0;

@@ -96,7 +96,8 @@ void Linear::backward(std::span<const Tensor* const> inputs, const Tensor& outpu
   const int in = options_.in_features;
   const int out = options_.out_features;
   // dL/dz = dL/dy * relu'(z), with relu'(z) = [y > 0]
-  if (options_.activation == Activation::kRelu) relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
+  if (options_.activation == Activation::kRelu)
+    relu_mask_inplace(pool, output.data(), grad_output.data(), output.size());
   rows_of(input, input_rows_);
   rows_of(grad_output, grad_rows_);
 
@@ -109,7 +110,8 @@ void Linear::backward(std::span<const Tensor* const> inputs, const Tensor& outpu
   parallel_blocks(pool, static_cast<std::size_t>(out), static_cast<std::size_t>(kColumns),
                   [&](std::size_t begin, std::size_t end, int) {
                     for (int i = 0; i < batch; ++i) {
-                      for (std::size_t o = begin; o < end; ++o) bias_.grad[o] += grad_rows_[static_cast<std::size_t>(i)][o];
+                      for (std::size_t o = begin; o < end; ++o)
+                        bias_.grad[o] += grad_rows_[static_cast<std::size_t>(i)][o];
                     }
                   });
 

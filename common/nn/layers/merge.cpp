@@ -81,7 +81,8 @@ void Concat::backward(std::span<const Tensor* const> inputs, const Tensor& /*out
                       std::span<const GradTarget> grad_inputs, ThreadPool& pool) {
   const std::size_t ca = static_cast<std::size_t>(inputs[0]->shape().c);
   const std::size_t cb = static_cast<std::size_t>(inputs[1]->shape().c);
-  const std::size_t pixels = to_size(inputs[0]->batch()) * to_size(inputs[0]->shape().h) * to_size(inputs[0]->shape().w);
+  const std::size_t pixels =
+      to_size(inputs[0]->batch()) * to_size(inputs[0]->shape().h) * to_size(inputs[0]->shape().w);
   for (std::size_t i = 0; i < grad_inputs.size() && i < 2; ++i) {
     const GradTarget& target = grad_inputs[i];
     if (target.tensor == nullptr) continue;

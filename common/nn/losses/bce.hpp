@@ -13,8 +13,8 @@
 namespace surveyor::nn {
 
 struct BceOptions {
-  std::span<const float> weights;        // empty, or one weight per cell
-  std::span<const std::uint8_t> mask;    // empty, or one flag per cell (non-zero = counted)
+  std::span<const float> weights;      // empty, or one weight per cell
+  std::span<const std::uint8_t> mask;  // empty, or one flag per cell (non-zero = counted)
 };
 
 // Writes the gradient into grad_logits (same size as logits) and returns the loss; 0 (and zero gradient)
@@ -23,6 +23,7 @@ double bce_with_logits(std::span<const float> logits, std::span<const float> tar
                        const BceOptions& options = {});
 
 // The same on tensors; grad_logits is resized like logits.
-double bce_with_logits(const Tensor& logits, const Tensor& targets, Tensor& grad_logits, const BceOptions& options = {});
+double bce_with_logits(const Tensor& logits, const Tensor& targets, Tensor& grad_logits,
+                       const BceOptions& options = {});
 
 }  // namespace surveyor::nn

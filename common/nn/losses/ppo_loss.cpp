@@ -11,8 +11,12 @@
 namespace surveyor::nn {
 
 std::vector<std::pair<std::string, double>> PpoLossMetrics::named() const {
-  return {{"losses/policy_loss", pg_loss},      {"losses/value_loss", v_loss}, {"losses/entropy", entropy},
-          {"losses/old_approx_kl", old_approx_kl}, {"losses/approx_kl", approx_kl}, {"losses/clipfrac", clipfrac},
+  return {{"losses/policy_loss", pg_loss},
+          {"losses/value_loss", v_loss},
+          {"losses/entropy", entropy},
+          {"losses/old_approx_kl", old_approx_kl},
+          {"losses/approx_kl", approx_kl},
+          {"losses/clipfrac", clipfrac},
           {"losses/loss", loss}};
 }
 

@@ -31,8 +31,8 @@ Adam::Adam(std::size_t size, const AdamConfig& config) : config_(config), m_(siz
 
 void Adam::step(std::span<float> values, std::span<const float> grads, ThreadPool* pool) {
   if (values.size() != m_.size() || grads.size() != m_.size()) {
-    throw std::invalid_argument(fmt::format("Adam::step: {} values and {} grads for an optimiser of {}",
-                                            values.size(), grads.size(), m_.size()));
+    throw std::invalid_argument(fmt::format("Adam::step: {} values and {} grads for an optimiser of {}", values.size(),
+                                            grads.size(), m_.size()));
   }
   ++steps_;
   const double t = static_cast<double>(steps_);
@@ -52,7 +52,8 @@ void Adam::step(std::span<float> values, std::span<const float> grads, ThreadPoo
     update(0, m_.size());
     return;
   }
-  parallel_blocks(*pool, m_.size(), 4 * kElementBlock, [&](std::size_t begin, std::size_t end, int) { update(begin, end); });
+  parallel_blocks(*pool, m_.size(), 4 * kElementBlock,
+                  [&](std::size_t begin, std::size_t end, int) { update(begin, end); });
 }
 
 }  // namespace surveyor::nn

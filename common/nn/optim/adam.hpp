@@ -17,7 +17,7 @@ struct AdamConfig {
   float lr = 2.5e-4f;  // CleanRL's Atari PPO learning rate
   float beta1 = 0.9f;
   float beta2 = 0.999f;
-  float eps = 1e-5f;   // CleanRL's PPO uses 1e-5 (PyTorch's default is 1e-8)
+  float eps = 1e-5f;  // CleanRL's PPO uses 1e-5 (PyTorch's default is 1e-8)
 };
 
 class Adam {
@@ -28,7 +28,9 @@ class Adam {
 
   // One update of `values` from `grads` (both size()). With a pool, the elements are split over its threads.
   void step(std::span<float> values, std::span<const float> grads, ThreadPool* pool = nullptr);
-  void step(ParameterStore& parameters, ThreadPool* pool = nullptr) { step(parameters.values(), parameters.grads(), pool); }
+  void step(ParameterStore& parameters, ThreadPool* pool = nullptr) {
+    step(parameters.values(), parameters.grads(), pool);
+  }
 
   void set_lr(float lr) { config_.lr = lr; }
   [[nodiscard]] float lr() const { return config_.lr; }

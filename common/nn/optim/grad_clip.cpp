@@ -19,7 +19,8 @@ double global_norm(std::span<const float> grads, ThreadPool* pool) {
     partial[begin / kNormBlock] = s;
   };
   if (pool == nullptr) {
-    for (std::size_t b = 0; b < partial.size(); ++b) sum_block(b * kNormBlock, std::min(grads.size(), (b + 1) * kNormBlock), 0);
+    for (std::size_t b = 0; b < partial.size(); ++b)
+      sum_block(b * kNormBlock, std::min(grads.size(), (b + 1) * kNormBlock), 0);
   } else {
     parallel_blocks(*pool, grads.size(), kNormBlock, sum_block);
   }

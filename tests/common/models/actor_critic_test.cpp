@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 #include <vector>
 
 #include <fmt/format.h>
@@ -84,7 +84,8 @@ TEST(ActorCritic, ASampleGetsTheSameOutputAloneAsInABatch) {
   const std::size_t per = 64 * 64;
   for (int i = 0; i < 16; i += 5) {
     const nn::Tensor& one = net.forward(std::span(obs).subspan(static_cast<std::size_t>(i) * per, per), 1);
-    EXPECT_TRUE(bit_equal(one.values(), std::span(batched).subspan(static_cast<std::size_t>(i) * 9, 9))) << "sample " << i;
+    EXPECT_TRUE(bit_equal(one.values(), std::span(batched).subspan(static_cast<std::size_t>(i) * 9, 9)))
+        << "sample " << i;
   }
 }
 

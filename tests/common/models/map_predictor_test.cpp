@@ -36,7 +36,7 @@ TEST(MapPredictor, DefaultIsElevenPlusElevenLayersWithSkipsAndKeepsTheInputSize)
   EXPECT_EQ(deconvs, 11);
   EXPECT_EQ(adds, 10);  // every encoder layer but the last (whose output is the decoder's input)
   EXPECT_EQ(net.graph().output_shape(), (nn::Shape{64, 64, 1}));
-  EXPECT_EQ(net.padded(62), 64);   // d1 maps (62 x 64)
+  EXPECT_EQ(net.padded(62), 64);    // d1 maps (62 x 64)
   EXPECT_EQ(net.padded(100), 128);  // the largest d2 maps
   net.initialize(1);
   nn::Tensor x(1, {128, 96, 3});  // any multiple of the total stride runs on the same weights
@@ -46,7 +46,8 @@ TEST(MapPredictor, DefaultIsElevenPlusElevenLayersWithSkipsAndKeepsTheInputSize)
 
 TEST(MapPredictor, EncodesCellCodesOneHotAndPadsWithZeros) {
   MapPredictor net(small_config(8));
-  const std::vector<std::uint8_t> cells{kCellFree, kCellUnknown, kCellObstacle, kCellAgent, kCellFree, kCellUnknown};  // 2 x 3
+  const std::vector<std::uint8_t> cells{kCellFree,  kCellUnknown, kCellObstacle,
+                                        kCellAgent, kCellFree,    kCellUnknown};  // 2 x 3
   nn::Tensor x;
   net.encode(cells, 1, 2, 3, x);
   ASSERT_EQ(x.shape(), (nn::Shape{4, 4, 3}));  // padded to the total stride 4
@@ -161,13 +162,16 @@ TEST(MapPredictor, LearnsToCompletePartiallyObservedMapsValidationLossFallsTenfo
   std::vector<std::uint8_t> unknown;
   auto loss_on = [&](const SyntheticMaps& maps, int first, int count, bool learn, bool unknown_only = false) {
     const std::size_t cells = kSide * kSide;
-    const auto observed = std::span(maps.observed).subspan(static_cast<std::size_t>(first) * cells, static_cast<std::size_t>(count) * cells);
+    const auto observed =
+        std::span(maps.observed)
+            .subspan(static_cast<std::size_t>(first) * cells, static_cast<std::size_t>(count) * cells);
     net.encode(observed, count, kSide, kSide, input);
     targets.resize(count, {kSide, kSide, 1});
     std::copy_n(maps.truth.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(first) * cells),
                 static_cast<std::size_t>(count) * cells, targets.data());
     unknown.resize(observed.size());
-    std::transform(observed.begin(), observed.end(), unknown.begin(), [](std::uint8_t c) { return c == kCellUnknown ? 1 : 0; });
+    std::transform(observed.begin(), observed.end(), unknown.begin(),
+                   [](std::uint8_t c) { return c == kCellUnknown ? 1 : 0; });
     nn::BceOptions options;
     if (unknown_only) options.mask = unknown;
     const nn::Tensor& logits = net.forward(input);

@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -26,8 +26,8 @@ namespace fs = std::filesystem;
 class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("surveyor_ckpt_{}_{}", ::getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / fmt::format("surveyor_ckpt_{}_{}", ::getpid(),
+                                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -35,7 +35,8 @@ class CheckpointTest : public ::testing::Test {
   // conv (2 -> 3 channels) then a linear head of `outputs` units, random weights.
   static std::unique_ptr<Graph> model(int outputs, std::uint64_t seed) {
     auto g = std::make_unique<Graph>(Shape{6, 6, 2});
-    const int c = g->add("conv", Conv2d({.in_channels = 2, .out_channels = 3, .kernel = 3, .stride = 2}), {Graph::kInput});
+    const int c =
+        g->add("conv", Conv2d({.in_channels = 2, .out_channels = 3, .kernel = 3, .stride = 2}), {Graph::kInput});
     g->add("fc", Linear({.in_features = 12, .out_features = outputs}), {c});
     g->finalize();
     Rng rng(seed);
@@ -43,7 +44,8 @@ class CheckpointTest : public ::testing::Test {
     return g;
   }
 
-  static void expect_load_error(const fs::path& path, ParameterStore& params, std::initializer_list<const char*> fragments) {
+  static void expect_load_error(const fs::path& path, ParameterStore& params,
+                                std::initializer_list<const char*> fragments) {
     const std::vector<float> before(params.values().begin(), params.values().end());
     try {
       (void)load_checkpoint(path, params, nullptr);
@@ -51,7 +53,8 @@ class CheckpointTest : public ::testing::Test {
     } catch (const std::runtime_error& e) {
       for (const char* f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
     }
-    EXPECT_TRUE(std::equal(before.begin(), before.end(), params.values().begin())) << "a refused load changed the model";
+    EXPECT_TRUE(std::equal(before.begin(), before.end(), params.values().begin()))
+        << "a refused load changed the model";
   }
 
   fs::path dir_;
@@ -91,7 +94,8 @@ TEST_F(CheckpointTest, RefusesAWrongShapeNamingTheTensor) {
   const fs::path path = dir_ / "five.safetensors";
   save_checkpoint(path, model(5, 1)->parameters(), nullptr, {});
   auto six = model(6, 2);
-  expect_load_error(path, six->parameters(), {"five.safetensors", "tensor 'fc.weight' has shape [12, 5], expected [12, 6]"});
+  expect_load_error(path, six->parameters(),
+                    {"five.safetensors", "tensor 'fc.weight' has shape [12, 5], expected [12, 6]"});
 }
 
 TEST_F(CheckpointTest, RefusesAWrongDtypeMissingOrUnexpectedTensors) {
@@ -167,15 +171,15 @@ TEST_F(CheckpointTest, TheDocumentedPythonReaderLoadsOurFiles) {
   auto g = model(5, 1);
   const fs::path path = dir_ / "model.safetensors";
   save_checkpoint(path, g->parameters(), nullptr, {{"model.kind", "unit-test"}});
-  const std::string command = fmt::format("python3 {} {} > {} 2>&1", (dir_ / "reader.py").string(), path.string(),
-                                          (dir_ / "out.txt").string());
+  const std::string command =
+      fmt::format("python3 {} {} > {} 2>&1", (dir_ / "reader.py").string(), path.string(), (dir_ / "out.txt").string());
   ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ / "out.txt");
   const std::string out = read_file(dir_ / "out.txt");
   EXPECT_NE(out.find("model.kind: unit-test"), std::string::npos) << out;
   const auto w = g->layer_as<Linear>(2).weight();
-  const std::string expected = fmt::format("fc.weight F32 [12, 5] ['{:.6g}', '{:.6g}', '{:.6g}']",
-                                           static_cast<double>(w.value[0]), static_cast<double>(w.value[1]),
-                                           static_cast<double>(w.value[2]));
+  const std::string expected =
+      fmt::format("fc.weight F32 [12, 5] ['{:.6g}', '{:.6g}', '{:.6g}']", static_cast<double>(w.value[0]),
+                  static_cast<double>(w.value[1]), static_cast<double>(w.value[2]));
   EXPECT_NE(out.find(expected), std::string::npos) << "expected line: " << expected << "\noutput:\n" << out;
 }
 

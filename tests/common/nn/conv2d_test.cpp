@@ -28,13 +28,14 @@ TEST(Conv2d, ForwardMatchesHandComputedSums) {
 TEST(Conv2d, ForwardWithPaddingStrideAndChannels) {
   // 2 input channels, 2 output channels, 3x3 kernel, stride 2, padding 1 on a 3x3 image -> 2x2.
   // Output channel 0 sums input channel 0 over the window; channel 1 takes channel 1's centre, times 2.
-  auto graph = single_layer({3, 3, 2}, Conv2d({.in_channels = 2, .out_channels = 2, .kernel = 3, .stride = 2, .padding = 1}));
+  auto graph =
+      single_layer({3, 3, 2}, Conv2d({.in_channels = 2, .out_channels = 2, .kernel = 3, .stride = 2, .padding = 1}));
   auto& conv = graph->layer_as<Conv2d>(1);
   std::fill_n(conv.weight().value, conv.weight().size, 0.0f);
   std::fill_n(conv.bias().value, 2, 0.0f);
   for (int ky = 0; ky < 3; ++ky)
     for (int kx = 0; kx < 3; ++kx) conv.weight().value[((ky * 3 + kx) * 2 + 0) * 2 + 0] = 1.0f;  // w[ky][kx][0][0]
-  conv.weight().value[((1 * 3 + 1) * 2 + 1) * 2 + 1] = 2.0f;                                   // w[1][1][1][1]
+  conv.weight().value[((1 * 3 + 1) * 2 + 1) * 2 + 1] = 2.0f;                                     // w[1][1][1][1]
   Tensor x(1, {3, 3, 2});
   for (int y = 0; y < 3; ++y)
     for (int xx = 0; xx < 3; ++xx) {
@@ -53,7 +54,8 @@ TEST(Conv2d, ForwardWithPaddingStrideAndChannels) {
 }
 
 TEST(Conv2d, FusedReluClampsNegativeOutputs) {
-  auto graph = single_layer({1, 1, 1}, Conv2d({.in_channels = 1, .out_channels = 2, .kernel = 1, .activation = Activation::kRelu}));
+  auto graph = single_layer(
+      {1, 1, 1}, Conv2d({.in_channels = 1, .out_channels = 2, .kernel = 1, .activation = Activation::kRelu}));
   auto& conv = graph->layer_as<Conv2d>(1);
   conv.weight().value[0] = 1.0f;
   conv.weight().value[1] = -1.0f;
@@ -66,7 +68,8 @@ TEST(Conv2d, FusedReluClampsNegativeOutputs) {
 }
 
 TEST(Conv2d, GradientsMatchFiniteDifferencesWithPaddingAndStride) {
-  auto graph = single_layer({7, 6, 3}, Conv2d({.in_channels = 3, .out_channels = 5, .kernel = 3, .stride = 2, .padding = 1}));
+  auto graph =
+      single_layer({7, 6, 3}, Conv2d({.in_channels = 3, .out_channels = 5, .kernel = 3, .stride = 2, .padding = 1}));
   Tensor x = random_tensor(2, {7, 6, 3}, 5);
   const auto result = testing::check_graph(*graph, x);
   EXPECT_TRUE(result.ok()) << result.describe();
@@ -74,8 +77,9 @@ TEST(Conv2d, GradientsMatchFiniteDifferencesWithPaddingAndStride) {
 
 TEST(Conv2d, GradientsMatchFiniteDifferencesWithFusedRelu) {
   // Nature-CNN-like first layer: 8x8 kernel, stride 4, no padding.
-  auto graph = single_layer({16, 12, 2}, Conv2d({.in_channels = 2, .out_channels = 4, .kernel = 8, .stride = 4,
-                                                  .activation = Activation::kRelu}));
+  auto graph = single_layer(
+      {16, 12, 2},
+      Conv2d({.in_channels = 2, .out_channels = 4, .kernel = 8, .stride = 4, .activation = Activation::kRelu}));
   Tensor x = random_tensor(2, {16, 12, 2}, 6);
   const auto result = testing::check_graph(*graph, x);
   EXPECT_TRUE(result.ok()) << result.describe();

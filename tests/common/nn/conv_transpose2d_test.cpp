@@ -10,7 +10,8 @@ namespace {
 
 TEST(ConvTranspose2d, ForwardPlacesOneScaledKernelPerInputPixel) {
   // Kernel 2, stride 2: every input pixel v writes v * kernel into its own 2x2 block of the output.
-  auto graph = single_layer({2, 2, 1}, ConvTranspose2d({.in_channels = 1, .out_channels = 1, .kernel = 2, .stride = 2}));
+  auto graph =
+      single_layer({2, 2, 1}, ConvTranspose2d({.in_channels = 1, .out_channels = 1, .kernel = 2, .stride = 2}));
   auto& deconv = graph->layer_as<ConvTranspose2d>(1);
   const float w[4] = {1, 2, 3, 4};
   std::copy_n(w, 4, deconv.weight().value);
@@ -30,7 +31,8 @@ TEST(ConvTranspose2d, ForwardPlacesOneScaledKernelPerInputPixel) {
 TEST(ConvTranspose2d, OverlappingPatchesAddUp) {
   // Kernel 3, stride 1, padding 1 on a 1x2 image of ones with an all-ones kernel: output (1x2) pixel
   // values count how many input pixels' patches cover them (both cover both).
-  auto graph = single_layer({1, 2, 1}, ConvTranspose2d({.in_channels = 1, .out_channels = 1, .kernel = 3, .padding = 1}));
+  auto graph =
+      single_layer({1, 2, 1}, ConvTranspose2d({.in_channels = 1, .out_channels = 1, .kernel = 3, .padding = 1}));
   auto& deconv = graph->layer_as<ConvTranspose2d>(1);
   std::fill_n(deconv.weight().value, 9, 1.0f);
   deconv.bias().value[0] = 0.0f;
@@ -48,9 +50,14 @@ TEST(ConvTranspose2d, IsTheAdjointOfConv2dWithTheSameWeights) {
   const int k = 3, s = 2, p = 1, a = 3, b = 4;
   for (int output_padding : {0, 1}) {
     const int side = 9 + output_padding;
-    auto conv = single_layer({side, side, a}, Conv2d({.in_channels = a, .out_channels = b, .kernel = k, .stride = s, .padding = p}));
-    auto deconv = single_layer({5, 5, b}, ConvTranspose2d({.in_channels = b, .out_channels = a, .kernel = k, .stride = s,
-                                                           .padding = p, .output_padding = output_padding}));
+    auto conv = single_layer({side, side, a},
+                             Conv2d({.in_channels = a, .out_channels = b, .kernel = k, .stride = s, .padding = p}));
+    auto deconv = single_layer({5, 5, b}, ConvTranspose2d({.in_channels = b,
+                                                           .out_channels = a,
+                                                           .kernel = k,
+                                                           .stride = s,
+                                                           .padding = p,
+                                                           .output_padding = output_padding}));
     auto& c = conv->layer_as<Conv2d>(1);
     auto& d = deconv->layer_as<ConvTranspose2d>(1);
     std::fill_n(c.bias().value, b, 0.0f);
@@ -75,16 +82,22 @@ TEST(ConvTranspose2d, IsTheAdjointOfConv2dWithTheSameWeights) {
 }
 
 TEST(ConvTranspose2d, GradientsMatchFiniteDifferencesWithStrideAndOutputPadding) {
-  auto graph = single_layer({4, 3, 3}, ConvTranspose2d({.in_channels = 3, .out_channels = 4, .kernel = 3, .stride = 2,
-                                                        .padding = 1, .output_padding = 1}));
+  auto graph = single_layer(
+      {4, 3, 3},
+      ConvTranspose2d(
+          {.in_channels = 3, .out_channels = 4, .kernel = 3, .stride = 2, .padding = 1, .output_padding = 1}));
   Tensor x = random_tensor(2, {4, 3, 3}, 8);
   const auto result = testing::check_graph(*graph, x);
   EXPECT_TRUE(result.ok()) << result.describe();
 }
 
 TEST(ConvTranspose2d, GradientsMatchFiniteDifferencesWithFusedRelu) {
-  auto graph = single_layer({3, 3, 2}, ConvTranspose2d({.in_channels = 2, .out_channels = 3, .kernel = 4, .stride = 2,
-                                                        .padding = 1, .activation = Activation::kRelu}));
+  auto graph = single_layer({3, 3, 2}, ConvTranspose2d({.in_channels = 2,
+                                                        .out_channels = 3,
+                                                        .kernel = 4,
+                                                        .stride = 2,
+                                                        .padding = 1,
+                                                        .activation = Activation::kRelu}));
   Tensor x = random_tensor(2, {3, 3, 2}, 9);
   const auto result = testing::check_graph(*graph, x);
   EXPECT_TRUE(result.ok()) << result.describe();

@@ -28,7 +28,7 @@ struct RowsCase {
 
 TEST(Gemm, RowsMatchesPortableOnEdgeShapes) {
   Rng rng(1);
-  const RowsCase cases[] = {{1, 1, 1, 1},   {7, 5, 3, 2},    {13, 17, 9, 3},  {12, 64, 64, 1},  {25, 65, 300, 1},
+  const RowsCase cases[] = {{1, 1, 1, 1},    {7, 5, 3, 2},     {13, 17, 9, 3},    {12, 64, 64, 1},  {25, 65, 300, 1},
                             {97, 33, 48, 3}, {200, 100, 8, 8}, {6, 512, 1030, 1}, {50, 129, 20, 20}};
   for (const RowsCase& c : cases) {
     const int k = c.seg_len * c.segments;
@@ -113,7 +113,8 @@ TEST(Gemm, TransposeOfBlockedAndRaggedSizesWithLeadingDimensions) {
     for (int j = 0; j < cols; ++j) {
       for (int i = 0; i < ld_dst; ++i) {
         const float want = i < rows ? src[static_cast<std::size_t>(i * ld_src + j)] : -1.0f;  // padding untouched
-        ASSERT_EQ(dst[static_cast<std::size_t>(j * ld_dst + i)], want) << rows << "x" << cols << " at " << i << "," << j;
+        ASSERT_EQ(dst[static_cast<std::size_t>(j * ld_dst + i)], want)
+            << rows << "x" << cols << " at " << i << "," << j;
       }
     }
   }

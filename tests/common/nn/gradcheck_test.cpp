@@ -29,7 +29,6 @@ TEST(GradCheck, AcceptsACorrectGradientAndNamesTheWorstEntryOfAWrongOne) {
   EXPECT_NEAR(result.worst_error, 0.1 / 1.1, 1e-3);
 }
 
-
 TEST(GradCheck, JudgesAnEntryWithKinksOnBothSidesAtTheFinerScale) {
   // L(x) = x - 0.1 relu(x - d) + 0.1 relu(-x - d), d = 0.2 eps: slope 1 at 0, 0.9 beyond |x| > d. Over eps
   // both one-sided quotients read 0.92, so they agree with each other and a check at eps alone would

@@ -50,8 +50,10 @@ TEST(Graph, SkipConnectionsGradientsMatchFiniteDifferences) {
   // input -> conv1 -> conv2 -> add(conv2, conv1) -> concat(add, input) -> conv3: conv1 and the input each
   // feed two consumers, so their gradients are sums.
   Graph graph({5, 5, 2});
-  const int c1 = graph.add("conv1", Conv2d({.in_channels = 2, .out_channels = 3, .kernel = 3, .padding = 1,
-                                             .activation = Activation::kRelu}), {Graph::kInput});
+  const int c1 = graph.add(
+      "conv1",
+      Conv2d({.in_channels = 2, .out_channels = 3, .kernel = 3, .padding = 1, .activation = Activation::kRelu}),
+      {Graph::kInput});
   const int c2 = graph.add("conv2", Conv2d({.in_channels = 3, .out_channels = 3, .kernel = 3, .padding = 1}), {c1});
   const int sum = graph.add("skip", Add{}, {c2, c1});
   const int cat = graph.add("cat", Concat{}, {sum, Graph::kInput});

@@ -19,9 +19,9 @@ TEST(Linear, ForwardMatchesHandComputedProduct) {
   const float xs[6] = {1, 0, 0, 1, 1, 1};
   std::copy_n(xs, 6, x.data());
   const Tensor& y = graph->forward(x);
-  EXPECT_FLOAT_EQ(y.data()[0], 1.5f);                  // row 0 of W + b
+  EXPECT_FLOAT_EQ(y.data()[0], 1.5f);  // row 0 of W + b
   EXPECT_FLOAT_EQ(y.data()[1], 1.0f);
-  EXPECT_FLOAT_EQ(y.data()[2], 1 + 3 + 5 + 0.5f);      // sum of W's rows + b
+  EXPECT_FLOAT_EQ(y.data()[2], 1 + 3 + 5 + 0.5f);  // sum of W's rows + b
   EXPECT_FLOAT_EQ(y.data()[3], 2 + 4 + 6 - 1.0f);
 }
 

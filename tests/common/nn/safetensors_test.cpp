@@ -67,7 +67,8 @@ TEST(Safetensors, RefusesBadHeaderLengthsAndJson) {
   expect_refused(file_with("{\"w\": {\"dtype\": \"F32\",", 0), {"not valid JSON"});
   expect_refused(file_with("[1, 2]", 0), {"not a JSON object"});
   expect_refused(file_with(R"({"w": {"dtype": "F32", "shape": [1], "data_offsets": [0, 4]},
-                               "w": {"dtype": "F32", "shape": [1], "data_offsets": [4, 8]}})", 8),
+                               "w": {"dtype": "F32", "shape": [1], "data_offsets": [4, 8]}})",
+                           8),
                  {"duplicate key 'w'"});
   expect_refused(file_with(R"({"__metadata__": {"step": 5}})", 0), {"metadata 'step' is not a string"});
 }
@@ -88,10 +89,12 @@ TEST(Safetensors, RefusesBadEntries) {
 
 TEST(Safetensors, RefusesOverlapsGapsAndTrailingBytes) {
   expect_refused(file_with(R"({"a": {"dtype": "F32", "shape": [2], "data_offsets": [0, 8]},
-                               "b": {"dtype": "F32", "shape": [1], "data_offsets": [4, 8]}})", 8),
+                               "b": {"dtype": "F32", "shape": [1], "data_offsets": [4, 8]}})",
+                           8),
                  {"tensor 'b'", "overlap tensor 'a'"});
   expect_refused(file_with(R"({"a": {"dtype": "F32", "shape": [1], "data_offsets": [0, 4]},
-                               "b": {"dtype": "F32", "shape": [1], "data_offsets": [8, 12]}})", 12),
+                               "b": {"dtype": "F32", "shape": [1], "data_offsets": [8, 12]}})",
+                           12),
                  {"tensor 'b'", "gap"});
   expect_refused(file_with(R"({"a": {"dtype": "F32", "shape": [1], "data_offsets": [0, 4]}})", 12),
                  {"8 bytes after the last tensor"});
@@ -112,7 +115,8 @@ TEST(Safetensors, TypedReadNamesTheTensorOnWrongShapeDtypeOrAbsence) {
     (void)reader.read_f32("w", wrong);
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tensor 'w' has shape [2, 3], expected [3, 2]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tensor 'w' has shape [2, 3], expected [3, 2]"), std::string::npos)
+        << e.what();
   }
   try {
     (void)reader.read_f32("mask", six);

@@ -18,7 +18,8 @@ Map rooms_map(unsigned seed) {
   std::mt19937 rng(seed);
   const int room = 9;
   const int side = 3 * room + 2;  // inner walls at room, 2*room+1
-  std::vector<std::string> rows(static_cast<std::size_t>(side + 2), std::string(static_cast<std::size_t>(side + 2), ' '));
+  std::vector<std::string> rows(static_cast<std::size_t>(side + 2),
+                                std::string(static_cast<std::size_t>(side + 2), ' '));
   for (int y = 1; y <= side; ++y) {
     for (int x = 1; x <= side; ++x) {
       const bool wall_x = (x - 1) % (room + 1) == room;
