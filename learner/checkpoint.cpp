@@ -1,8 +1,10 @@
 #include "learner/checkpoint.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/models/model_io.hpp"
 
@@ -51,6 +53,7 @@ const std::string& field(const nn::Metadata& m, const std::string& key, const st
 models::ActorCriticConfig network_config(const PpoConfig& config) {
   models::ActorCriticConfig c;
   c.height = c.width = config.obs_output;
+  c.channels = vec_env_config(config, 1, 0).observation.channels();
   c.input_scale = config.obs_scale;
   return c;
 }
@@ -108,14 +111,50 @@ LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threa
   }
   const models::ActorCriticConfig expected = network_config(out.info.config);
   const models::ActorCriticConfig& actual = loaded.model->config();
-  if (actual.height != expected.height || actual.width != expected.width || actual.input_scale != expected.input_scale) {
-    throw std::runtime_error(fmt::format("{}: the network ({}x{}, input scale {}) does not match ppo.config ({}x{}, {})",
-                                         path.string(), actual.height, actual.width, actual.input_scale, expected.height,
-                                         expected.width, expected.input_scale));
+  if (actual.height != expected.height || actual.width != expected.width || actual.channels != expected.channels ||
+      actual.input_scale != expected.input_scale) {
+    throw std::runtime_error(fmt::format(
+        "{}: the network ({}x{}x{}, input scale {}) does not match ppo.config ({}x{}x{}, {})", path.string(), actual.height,
+        actual.width, actual.channels, actual.input_scale, expected.height, expected.width, expected.channels,
+        expected.input_scale));
   }
   out.policy = std::make_unique<rl::Policy>(std::move(loaded.model), vec_env_config(out.info.config, 1, 0).observation);
   out.optimizer = std::move(loaded.optimizer);
   return out;
+}
+
+void warm_start_policy(rl::Policy& target, const rl::Policy& source) {
+  nn::ParameterStore& dst = target.parameters();
+  const nn::ParameterStore& src = source.parameters();
+  for (std::size_t t = 0; t < dst.layout().size(); ++t) {
+    const nn::ParameterInfo& d = dst.layout()[t];
+    const int s_index = src.find(d.name);
+    if (s_index < 0) throw std::runtime_error(fmt::format("warm start: the source policy has no tensor '{}'", d.name));
+    const nn::ParameterInfo& s = src.layout()[static_cast<std::size_t>(s_index)];
+    const std::span<float> out = dst.value(static_cast<int>(t));
+    const std::span<const float> in = src.value(s_index);
+    if (s.shape == d.shape) {
+      std::copy(in.begin(), in.end(), out.begin());
+      continue;
+    }
+    const bool widened_input = d.shape.size() == 4 && s.shape.size() == 4 && s.shape[0] == d.shape[0] &&
+                               s.shape[1] == d.shape[1] && s.shape[3] == d.shape[3] && s.shape[2] < d.shape[2];
+    if (!widened_input) {
+      throw std::runtime_error(fmt::format("warm start: tensor '{}' has shape [{}] in the source, [{}] here", d.name,
+                                           fmt::join(s.shape, ", "), fmt::join(d.shape, ", ")));
+    }
+    const auto taps = static_cast<std::size_t>(d.shape[0]) * static_cast<std::size_t>(d.shape[1]);
+    const auto in_src = static_cast<std::size_t>(s.shape[2]);
+    const auto in_dst = static_cast<std::size_t>(d.shape[2]);
+    const auto outs = static_cast<std::size_t>(d.shape[3]);
+    std::fill(out.begin(), out.end(), 0.0F);
+    for (std::size_t k = 0; k < taps; ++k) {
+      for (std::size_t c = 0; c < in_src; ++c) {
+        std::copy_n(in.begin() + static_cast<std::ptrdiff_t>((k * in_src + c) * outs), outs,
+                    out.begin() + static_cast<std::ptrdiff_t>((k * in_dst + c) * outs));
+      }
+    }
+  }
 }
 
 }  // namespace surveyor::learner

@@ -54,4 +54,12 @@ struct LoadedPolicy {
 // naming the file and the tensor / field that is missing or malformed.
 [[nodiscard]] LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threads);
 
+// Starts `target` from the weights of another policy (a fresh run: the caller's counters and optimiser stay
+// new). Tensors are matched by name. A convolution weight ([k][k][in][out]) whose source has fewer input
+// channels is copied into the first channels and the others are zeroed, so a policy trained on the
+// one-channel image computes exactly the same outputs on the two-channel one (obs_global_window) and
+// training then learns what the new channel adds. Throws std::runtime_error naming the tensor that is
+// missing or has an incompatible shape.
+void warm_start_policy(rl::Policy& target, const rl::Policy& source);
+
 }  // namespace surveyor::learner

@@ -73,7 +73,7 @@ std::string describe(const RunConfig& config) {
 
 wire::ChunkLimits chunk_limits(const PpoConfig& config) {
   wire::ChunkLimits limits;
-  limits.obs_channels = 1;
+  limits.obs_channels = static_cast<std::uint32_t>(vec_env_config(config, 1, 0).observation.channels());
   limits.obs_height = static_cast<std::uint32_t>(config.obs_output);
   limits.obs_width = static_cast<std::uint32_t>(config.obs_output);
   return limits;

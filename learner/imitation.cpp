@@ -95,9 +95,9 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
 
 ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& demos, rl::Policy& policy, std::uint64_t seed) {
   if (demos.size() == 0) throw std::invalid_argument("train_imitation: no demonstrations");
-  if (demos.observation_size != policy.observation().pixels()) {
+  if (demos.observation_size != policy.observation().bytes()) {
     throw std::invalid_argument(fmt::format("train_imitation: {}-byte demonstrations for a policy of {}-byte observations",
-                                            demos.observation_size, policy.observation().pixels()));
+                                            demos.observation_size, policy.observation().bytes()));
   }
   const std::size_t total = demos.size();
   const auto obs = static_cast<std::size_t>(demos.observation_size);

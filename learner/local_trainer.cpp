@@ -42,7 +42,12 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates, counters.env_steps);
   } else {
     policy = make_policy(config, config.threads);
-    if (config.bc_steps > 0) {
+    if (!options.init_from.empty()) {
+      const LoadedPolicy source = load_policy_checkpoint(options.init_from, 1);
+      warm_start_policy(*policy, *source.policy);
+      spdlog::info("initialised from the weights of {} ({} env steps; imitation warm start skipped)",
+                   options.init_from.string(), source.info.counters.env_steps);
+    } else if (config.bc_steps > 0) {
       spdlog::info("imitation warm start: {} env steps of frontier-planner demonstrations, {} epochs", config.bc_steps, config.bc_epochs);
       Demonstrations demos = collect_demonstrations(config, options.maps, config.seed ^ 0xDE305ULL);
       ImitationMetrics im = train_imitation(config, demos, *policy, config.seed);

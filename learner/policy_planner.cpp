@@ -9,8 +9,8 @@ namespace surveyor::learner {
 PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPlannerOptions& options)
     : policy_(std::move(policy)), options_(options), fallback_(options.fallback), rng_(options.seed) {
   const sim::ObservationConfig& o = policy_->observation();
-  observation_.resize(static_cast<std::size_t>(o.pixels()));
-  scratch_.resize(static_cast<std::size_t>(o.window * o.window));
+  observation_.resize(static_cast<std::size_t>(o.bytes()));
+  scratch_.resize(o.scratch_bytes());
 }
 
 std::string PolicyPlanner::name() const {
@@ -30,7 +30,6 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
   const int exposed = input.knowledge.exposed_cells();
   if (exposed != last_exposed_) {
     stalled_moves_ = 0;
-    falling_back_ = false;
   } else {
     ++stalled_moves_;
   }

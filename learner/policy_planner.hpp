@@ -4,9 +4,11 @@
 // the checkpoint, and the policy picks the most probable move (or samples one).
 //
 // Frontier fallback (optional): a policy can stall (oscillate, or press against a wall) where its training
-// never took it. When `fallback_after` > 0 and that many consecutive moves exposed no new cell, control
-// passes to the cost-utility frontier planner until a move exposes something again; the policy then takes
-// over. The number of fallback moves is reported, so a result that leans on the baseline shows it.
+// never took it. When `fallback_after` > 0 and that many consecutive moves exposed no new cell, the
+// cost-utility frontier planner takes over for the rest of the episode. (Handing control back at the first
+// new cell made the fallback nearly useless: the frontier planner exposes a cell within a move or two and
+// the policy walked straight back into the place where it stalled.) The number of fallback moves is
+// reported, so a result that leans on the baseline shows it.
 #include <cstdint>
 #include <filesystem>
 #include <memory>

@@ -16,6 +16,8 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("obs_window", &c.obs_window, "agent-centred crop side in cells");
   t.add("obs_output", &c.obs_output, "network input side in pixels");
   t.add("obs_pooling", &c.obs_pooling, "pooling of the crop: max | mean");
+  t.add("obs_global_window", &c.obs_global_window, "crop side of a second, global channel (0 = off)");
+  t.add("obs_global_pooling", &c.obs_global_pooling, "pooling of the global channel: max | mean");
   t.add("obs_scale", &c.obs_scale, "network input = cell value * obs_scale");
   t.add("random_start", &c.random_start, "training episodes start on a random free cell");
   t.add("num_envs", &c.num_envs, "environments stepped together");
@@ -87,6 +89,8 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.observation.window = c.obs_window;
   v.observation.output = c.obs_output;
   v.observation.pooling = sim::parse_pooling(c.obs_pooling);
+  v.observation.global_window = c.obs_global_window;
+  v.observation.global_pooling = sim::parse_pooling(c.obs_global_pooling);
   v.num_envs = num_envs;
   v.seed = seed;
   v.random_start = c.random_start;

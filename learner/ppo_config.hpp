@@ -20,6 +20,8 @@ struct PpoConfig {
   int obs_window = 128;              // agent-centred crop side, cells
   int obs_output = 64;               // network input side, pixels (window / output = pooling factor)
   std::string obs_pooling = "max";   // max | mean
+  int obs_global_window = 0;         // second channel: this crop pooled to obs_output (0 = one channel, the paper's)
+  std::string obs_global_pooling = "mean";  // pooling of the global channel: max | mean
   float obs_scale = 1.0F / 30.0F;    // network input = cell value * obs_scale (obstacle 1, unknown 0.5)
   bool random_start = true;          // training episodes start on a random free cell
   // Rollouts.

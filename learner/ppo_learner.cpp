@@ -49,9 +49,9 @@ void PpoLearner::restore_optimizer(const nn::Adam& saved) {
 }
 
 void PpoLearner::gather(std::span<const int> indices) {
-  const std::size_t pixels = static_cast<std::size_t>(policy_->observation().pixels());
+  const std::size_t obs_bytes = static_cast<std::size_t>(policy_->observation().bytes());
   const std::size_t n = indices.size();
-  mb_obs_.resize(n * pixels);
+  mb_obs_.resize(n * obs_bytes);
   mb_actions_.resize(n);
   mb_log_probs_.resize(n);
   mb_values_.resize(n);
@@ -59,7 +59,7 @@ void PpoLearner::gather(std::span<const int> indices) {
   mb_returns_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(indices[k]);
-    std::memcpy(mb_obs_.data() + k * pixels, observations_.data() + i * pixels, pixels);
+    std::memcpy(mb_obs_.data() + k * obs_bytes, observations_.data() + i * obs_bytes, obs_bytes);
     mb_actions_[k] = actions_[i];  // uint8 on the wire, int for the loss
     mb_log_probs_[k] = log_probs_[i];
     mb_values_[k] = values_[i];
@@ -69,18 +69,18 @@ void PpoLearner::gather(std::span<const int> indices) {
 }
 
 UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates) {
-  const std::size_t pixels = static_cast<std::size_t>(policy_->observation().pixels());
+  const std::size_t obs_bytes = static_cast<std::size_t>(policy_->observation().bytes());
   // Flatten every chunk into one batch, with GAE computed per chunk on the scaled rewards.
   std::size_t total = 0;
   for (const auto& c : chunks) {
-    if (static_cast<std::size_t>(c.observation_size) != pixels) {
+    if (static_cast<std::size_t>(c.observation_size) != obs_bytes) {
       throw std::invalid_argument(fmt::format("PpoLearner::update: chunk {} of '{}' has {}-byte observations, the policy takes {}",
-                                              c.sequence, c.actor_id, c.observation_size, pixels));
+                                              c.sequence, c.actor_id, c.observation_size, obs_bytes));
     }
     total += c.transitions();
   }
   if (total == 0) throw std::invalid_argument("PpoLearner::update: no transitions");
-  observations_.resize(total * pixels);
+  observations_.resize(total * obs_bytes);
   actions_.resize(total);
   log_probs_.resize(total);
   values_.resize(total);
@@ -95,7 +95,7 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
     rl::compute_gae(scaled, c.values, c.dones, c.bootstrap_values, c.num_steps, c.num_envs,
                     rl::GaeParams{config_.gamma, config_.gae_lambda}, std::span(advantages_).subspan(offset, n),
                     std::span(returns_).subspan(offset, n));
-    std::memcpy(observations_.data() + offset * pixels, c.observations.data(), n * pixels);
+    std::memcpy(observations_.data() + offset * obs_bytes, c.observations.data(), n * obs_bytes);
     std::memcpy(actions_.data() + offset, c.actions.data(), n);
     std::memcpy(log_probs_.data() + offset, c.log_probs.data(), n * sizeof(float));
     std::memcpy(values_.data() + offset, c.values.data(), n * sizeof(float));

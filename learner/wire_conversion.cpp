@@ -12,16 +12,17 @@
 namespace surveyor::learner {
 
 void to_wire(const rl::RolloutChunk& c, int obs_side, wire::TrajectoryChunk& out) {
-  if (obs_side <= 0 || c.observation_size != obs_side * obs_side) {
-    throw std::invalid_argument(fmt::format("to_wire: chunk of '{}' has {}-byte observations, not {} x {}", c.actor_id,
-                                            c.observation_size, obs_side, obs_side));
+  const int pixels = obs_side * obs_side;
+  if (obs_side <= 0 || c.observation_size <= 0 || c.observation_size % pixels != 0) {
+    throw std::invalid_argument(fmt::format("to_wire: chunk of '{}' has {}-byte observations, not {} x {} x channels",
+                                            c.actor_id, c.observation_size, obs_side, obs_side));
   }
   out.actor_id = c.actor_id;
   out.chunk_seq = c.sequence;
   out.policy_version = c.policy_version;
   out.num_steps = static_cast<std::uint32_t>(c.num_steps);
   out.num_envs = static_cast<std::uint32_t>(c.num_envs);
-  out.obs_channels = 1;
+  out.obs_channels = static_cast<std::uint32_t>(c.observation_size / pixels);
   out.obs_height = static_cast<std::uint32_t>(obs_side);
   out.obs_width = static_cast<std::uint32_t>(obs_side);
   wire::EncodedObservations encoded = wire::encode_observations(c.observations);

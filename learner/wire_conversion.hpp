@@ -12,7 +12,7 @@
 
 namespace surveyor::learner {
 
-// `obs_side`: observations are obs_side x obs_side single-channel images (PpoConfig::obs_output).
+// `obs_side`: observations are obs_side x obs_side images (PpoConfig::obs_output) of one or more channels.
 // `out` keeps its buffers' capacity.
 void to_wire(const rl::RolloutChunk& chunk, int obs_side, wire::TrajectoryChunk& out);
 // The reverse, for a chunk that passed wire::validate_chunk. Throws std::invalid_argument (naming the

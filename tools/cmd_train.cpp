@@ -24,6 +24,7 @@ struct TrainOptions {
   std::string config_file;
   std::string run_dir = "runs/local";
   std::string resume;
+  std::string init_from;
   std::int64_t stop_after_updates = -1;
   bool help_config = false;
 };
@@ -40,6 +41,7 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   if (!o.resume.empty()) config = learner::load_policy_checkpoint(o.resume, 1).info.config;
   if (!o.local) throw std::invalid_argument("train: only --local is implemented here; distributed training is surveyor launch");
   if (o.maps.empty()) throw std::invalid_argument("train: --maps FILE is required");
+  if (!o.resume.empty() && !o.init_from.empty()) throw std::invalid_argument("train: --resume and --init-from exclude each other");
   if (!o.config_file.empty()) table.load_file(o.config_file);
   for (const std::string& extra : cmd.remaining()) {
     if (extra.rfind("--", 0) != 0) throw std::invalid_argument(fmt::format("train: unexpected argument '{}'", extra));
@@ -56,6 +58,7 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
                                    set.seed, options.maps.size());
   options.run_dir = o.run_dir;
   options.resume_from = o.resume;
+  options.init_from = o.init_from;
   options.stop_after_updates = o.stop_after_updates;
   learner::train_local(options);
   return 0;
@@ -72,6 +75,8 @@ void add_train_command(CLI::App& app, CommandTable& table) {
   cmd->add_option("--config", o->config_file, "YAML file of PPO config fields");
   cmd->add_option("--run-dir", o->run_dir, "folder for metrics.jsonl and checkpoints/")->capture_default_str();
   cmd->add_option("--resume", o->resume, "continue from this checkpoint (counters, optimiser and RNG state)");
+  cmd->add_option("--init-from", o->init_from,
+                  "start a fresh run from this checkpoint's weights (a conv layer may gain input channels)");
   cmd->add_option("--stop-after-updates", o->stop_after_updates, "stop after this many updates (time-boxed runs)");
   cmd->add_flag("--help-config", o->help_config, "list every PPO config field with its default");
   cmd->allow_extras();

@@ -12,18 +12,19 @@ Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::Observatio
     : model_(std::move(model)), observation_(observation) {
   sim::validate_observation_config(observation_);
   const models::ActorCriticConfig& c = model_->config();
-  if (c.height != observation_.output || c.width != observation_.output || c.channels != 1 || c.num_actions != kNumActions) {
-    throw std::invalid_argument(fmt::format("Policy: network takes {}x{}x{} images to {} actions, expected {}x{}x1 to {}",
-                                            c.height, c.width, c.channels, c.num_actions, observation_.output,
-                                            observation_.output, kNumActions));
+  if (c.height != observation_.output || c.width != observation_.output || c.channels != observation_.channels() ||
+      c.num_actions != kNumActions) {
+    throw std::invalid_argument(fmt::format(
+        "Policy: network takes {}x{}x{} images to {} actions, expected {}x{}x{} to {}", c.height, c.width, c.channels,
+        c.num_actions, observation_.output, observation_.output, observation_.channels(), kNumActions));
   }
 }
 
 std::span<const float> Policy::forward(std::span<const std::uint8_t> observations, int batch) {
-  const auto pixels = static_cast<std::size_t>(observation_.pixels());
-  if (observations.size() != pixels * static_cast<std::size_t>(batch)) {
-    throw std::invalid_argument(fmt::format("Policy::forward: {} bytes for a batch of {} images of {} pixels",
-                                            observations.size(), batch, pixels));
+  const auto bytes = static_cast<std::size_t>(observation_.bytes());
+  if (observations.size() != bytes * static_cast<std::size_t>(batch)) {
+    throw std::invalid_argument(fmt::format("Policy::forward: {} bytes for a batch of {} images of {} bytes",
+                                            observations.size(), batch, bytes));
   }
   return model_->forward(observations, batch).values();
 }
@@ -53,7 +54,8 @@ void Policy::act_greedy(std::span<const std::uint8_t> observations, int batch, s
 
 void Policy::values(std::span<const std::uint8_t> observations, int batch, std::span<float> values) {
   const std::span<const float> out = forward(observations, batch);
-  for (int i = 0; i < batch; ++i) values[static_cast<std::size_t>(i)] = out[static_cast<std::size_t>(i) * kNetOutputs + kNumActions];
+  for (int i = 0; i < batch; ++i)
+    values[static_cast<std::size_t>(i)] = out[static_cast<std::size_t>(i) * kNetOutputs + kNumActions];
 }
 
 }  // namespace surveyor::rl

@@ -17,8 +17,8 @@ inline constexpr int kNetOutputs = kNumActions + 1;  // the network emits 8 logi
 
 class Policy {
  public:
-  // The model must take observation.output x observation.output x 1 images and emit 8 logits + value;
-  // throws std::invalid_argument otherwise.
+  // The model must take observation.output x observation.output x observation.channels() images and emit 8 logits +
+  // value; throws std::invalid_argument otherwise.
   Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation);
 
   [[nodiscard]] const sim::ObservationConfig& observation() const { return observation_; }
@@ -27,7 +27,7 @@ class Policy {
   [[nodiscard]] nn::ParameterStore& parameters() { return model_->parameters(); }
   [[nodiscard]] const nn::ParameterStore& parameters() const { return model_->parameters(); }
 
-  // [batch * 9] outputs for `batch` observations of observation().pixels() bytes each.
+  // [batch * 9] outputs for `batch` observations of observation().bytes() bytes each.
   std::span<const float> forward(std::span<const std::uint8_t> observations, int batch);
 
   // Samples one action per observation; writes actions, their log-probs and the values ([batch] each).

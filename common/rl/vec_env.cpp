@@ -9,7 +9,8 @@ namespace surveyor::rl {
 VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
     : config_(config), maps_(&maps), rng_state_(config.seed) {
   if (maps.empty()) throw std::invalid_argument("VecEnv: no maps to train on");
-  if (config.num_envs < 1) throw std::invalid_argument(fmt::format("VecEnv: num_envs = {} must be >= 1", config.num_envs));
+  if (config.num_envs < 1)
+    throw std::invalid_argument(fmt::format("VecEnv: num_envs = {} must be >= 1", config.num_envs));
   sim::validate_env_config(config.env);
   sim::validate_observation_config(config.observation);
   const auto n = static_cast<std::size_t>(config.num_envs);
@@ -17,7 +18,7 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
   returns_.assign(n, 0.0F);
   episodes_.resize(n);
   observations_.assign(n * static_cast<std::size_t>(observation_size()), 0);
-  scratch_.assign(static_cast<std::size_t>(config.observation.window * config.observation.window), 0);
+  scratch_.assign(config.observation.scratch_bytes(), 0);
   if (config.random_start) {
     free_cells_.resize(maps.size());
     for (std::size_t m = 0; m < maps.size(); ++m) {
@@ -41,22 +42,28 @@ VecEnvSnapshot VecEnv::snapshot() const { return VecEnvSnapshot{rng_state_, epis
 
 void VecEnv::restore(const VecEnvSnapshot& snapshot) {
   if (snapshot.envs.size() != envs_.size()) {
-    throw std::invalid_argument(fmt::format("VecEnv::restore: snapshot has {} envs, this VecEnv {}", snapshot.envs.size(), envs_.size()));
+    throw std::invalid_argument(
+        fmt::format("VecEnv::restore: snapshot has {} envs, this VecEnv {}", snapshot.envs.size(), envs_.size()));
   }
   for (std::size_t i = 0; i < envs_.size(); ++i) {
     const EnvSnapshot& e = snapshot.envs[i];
     if (e.map_index < 0 || static_cast<std::size_t>(e.map_index) >= maps_->size()) {
-      throw std::invalid_argument(fmt::format("VecEnv::restore: env {} map_index {} outside [0, {})", i, e.map_index, maps_->size()));
+      throw std::invalid_argument(
+          fmt::format("VecEnv::restore: env {} map_index {} outside [0, {})", i, e.map_index, maps_->size()));
     }
     const Map& map = (*maps_)[static_cast<std::size_t>(e.map_index)];
-    if (e.start_cell < 0 || e.start_cell >= map.cell_count() || map.obstacle[static_cast<std::size_t>(e.start_cell)] != 0) {
-      throw std::invalid_argument(fmt::format("VecEnv::restore: env {} start_cell {} is not a free cell of map {}", i, e.start_cell, e.map_index));
+    if (e.start_cell < 0 || e.start_cell >= map.cell_count() ||
+        map.obstacle[static_cast<std::size_t>(e.start_cell)] != 0) {
+      throw std::invalid_argument(fmt::format("VecEnv::restore: env {} start_cell {} is not a free cell of map {}", i,
+                                              e.start_cell, e.map_index));
     }
     start_episode(static_cast<int>(i), static_cast<std::size_t>(e.map_index), e.start_cell);
     sim::MappingEnv& env = *envs_[i];
     for (std::size_t t = 0; t < e.actions.size(); ++t) {
-      if (e.actions[t] >= 8) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} action {} is {}", i, t, e.actions[t]));
-      if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode ended before action {}", i, t));
+      if (e.actions[t] >= 8)
+        throw std::invalid_argument(fmt::format("VecEnv::restore: env {} action {} is {}", i, t, e.actions[t]));
+      if (env.done())
+        throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode ended before action {}", i, t));
       returns_[i] += env.step(e.actions[t]).reward;
     }
     if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));

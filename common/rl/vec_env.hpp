@@ -16,11 +16,11 @@
 namespace surveyor::rl {
 
 struct VecEnvConfig {
-  sim::EnvConfig env;                 // task: sensor, reward, target, step limit
-  sim::ObservationConfig observation; // state image
-  int num_envs = 16;                  // environments in this vector
-  std::uint64_t seed = 1;             // map and start choice
-  bool random_start = true;           // start each episode on a random free cell instead of map.start
+  sim::EnvConfig env;                  // task: sensor, reward, target, step limit
+  sim::ObservationConfig observation;  // state image
+  int num_envs = 16;                   // environments in this vector
+  std::uint64_t seed = 1;              // map and start choice
+  bool random_start = true;            // start each episode on a random free cell instead of map.start
 };
 
 // What happened in one finished episode.
@@ -33,9 +33,9 @@ struct EpisodeStats {
 
 // One env's episode so far, enough to replay it (VecEnv::snapshot).
 struct EnvSnapshot {
-  int map_index = 0;                 // into the VecEnv's maps
-  int start_cell = 0;                // y * width + x
-  std::vector<std::uint8_t> actions; // taken since the episode began, 0..7
+  int map_index = 0;                  // into the VecEnv's maps
+  int start_cell = 0;                 // y * width + x
+  std::vector<std::uint8_t> actions;  // taken since the episode began, 0..7
 };
 
 struct VecEnvSnapshot {
@@ -49,7 +49,7 @@ class VecEnv {
   VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps);
 
   [[nodiscard]] int num_envs() const { return config_.num_envs; }
-  [[nodiscard]] int observation_size() const { return config_.observation.pixels(); }
+  [[nodiscard]] int observation_size() const { return config_.observation.bytes(); }
   // [num_envs * observation_size] current observations, env-major.
   [[nodiscard]] std::span<const std::uint8_t> observations() const { return observations_; }
   [[nodiscard]] const sim::MappingEnv& env(int i) const { return *envs_[static_cast<std::size_t>(i)]; }

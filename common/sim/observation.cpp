@@ -87,6 +87,12 @@ void validate_observation_config(const ObservationConfig& config) {
     throw std::invalid_argument(
         fmt::format("observation config: output = {} must divide window = {}", config.output, config.window));
   }
+  if (config.global_window != 0 && (config.global_window < config.output || config.global_window > 1024 ||
+                                    config.global_window % 2 != 0 || config.global_window % config.output != 0)) {
+    throw std::invalid_argument(fmt::format(
+        "observation config: global_window = {} must be 0 (off) or an even multiple of output = {} up to 1024",
+        config.global_window, config.output));
+  }
 }
 
 Pooling parse_pooling(std::string_view name) {
@@ -97,27 +103,57 @@ Pooling parse_pooling(std::string_view name) {
 
 std::string_view pooling_name(Pooling pooling) { return pooling == Pooling::kMax ? "max" : "mean"; }
 
-void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
-                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch) {
-  const int window = config.window;
-  const int factor = config.factor();
-  if (out.size() != static_cast<std::size_t>(config.pixels())) {
-    throw std::invalid_argument(
-        fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.pixels()));
-  }
+namespace {
+
+// One channel: the window crop around the agent, pooled to config.output, with the agent's pixel marked.
+// `scratch` holds window * window bytes when the crop is pooled.
+void encode_channel(const KnowledgeMap& knowledge, Cell agent, int window, int output, Pooling pooling,
+                    std::uint8_t* out, std::uint8_t* scratch) {
+  const int factor = window / output;
   const int x0 = agent.x - window / 2;
   const int y0 = agent.y - window / 2;
   if (factor == 1) {
-    crop(knowledge, x0, y0, window, out.data());
+    crop(knowledge, x0, y0, window, out);
   } else {
-    if (scratch.size() < static_cast<std::size_t>(window) * static_cast<std::size_t>(window)) {
-      throw std::invalid_argument("encode_observation: scratch smaller than window * window");
-    }
-    crop(knowledge, x0, y0, window, scratch.data());
-    pool(scratch.data(), window, factor, config.pooling, out.data());
+    crop(knowledge, x0, y0, window, scratch);
+    pool(scratch, window, factor, pooling, out);
   }
   const int c = (window / 2) / factor;
-  out[static_cast<std::size_t>(c * config.output + c)] = kAgentValue;
+  out[static_cast<std::size_t>(c * output + c)] = kAgentValue;
+}
+
+}  // namespace
+
+std::size_t ObservationConfig::scratch_bytes() const {
+  const auto side = static_cast<std::size_t>(std::max(window, global_window));
+  const std::size_t planes = global_window > 0 ? 2 * static_cast<std::size_t>(pixels()) : 0;
+  return side * side + planes;
+}
+
+void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
+                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch) {
+  if (out.size() != static_cast<std::size_t>(config.bytes())) {
+    throw std::invalid_argument(
+        fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.bytes()));
+  }
+  const bool pooled = config.factor() > 1 || config.global_window > 0;
+  if (pooled && scratch.size() < config.scratch_bytes()) {
+    throw std::invalid_argument(
+        fmt::format("encode_observation: scratch has {} bytes, expected {}", scratch.size(), config.scratch_bytes()));
+  }
+  if (config.global_window == 0) {
+    encode_channel(knowledge, agent, config.window, config.output, config.pooling, out.data(), scratch.data());
+    return;
+  }
+  const auto n = static_cast<std::size_t>(config.pixels());
+  std::uint8_t* local = scratch.data() + (scratch.size() - 2 * n);
+  std::uint8_t* global = local + n;
+  encode_channel(knowledge, agent, config.window, config.output, config.pooling, local, scratch.data());
+  encode_channel(knowledge, agent, config.global_window, config.output, config.global_pooling, global, scratch.data());
+  for (std::size_t p = 0; p < n; ++p) {
+    out[2 * p] = local[p];
+    out[2 * p + 1] = global[p];
+  }
 }
 
 }  // namespace surveyor::sim

@@ -12,6 +12,13 @@
 // Pooling: kMax keeps the palette {0, 15, 30, 255} (obstacle wins over unknown over free, which makes
 // narrow doors look closed at coarse scales); kMean averages the block (keeps doors as grey, loses the
 // palette). The pixel of the block holding the agent is 255 in both.
+//
+// Optional global view (global_window > 0): a second channel, the global_window crop around the agent
+// pooled to the same output side (kMean by default: the grey level of a block says how much of it is still
+// unknown), so a fine local crop and a view of the whole building reach the network together. The image is
+// then [output][output][2], interleaved (the network's HWC layout): byte 2 * p is the local view of pixel p,
+// byte 2 * p + 1 its global view.
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -27,9 +34,16 @@ struct ObservationConfig {
   int window = 128;  // side of the agent-centred crop, in cells (even)
   int output = 64;   // side of the image handed to the network; window / output is integer
   Pooling pooling = Pooling::kMax;
+  int global_window = 0;  // side of the second, global channel's crop (0: one channel only)
+  Pooling global_pooling = Pooling::kMean;
 
   [[nodiscard]] int factor() const { return window / output; }
   [[nodiscard]] int pixels() const { return output * output; }
+  [[nodiscard]] int channels() const { return global_window > 0 ? 2 : 1; }
+  // Bytes of one encoded observation: pixels() * channels().
+  [[nodiscard]] int bytes() const { return pixels() * channels(); }
+  // Bytes of the caller-owned scratch encode_observation needs.
+  [[nodiscard]] std::size_t scratch_bytes() const;
 };
 
 // Throws std::invalid_argument naming the field when the sizes do not divide or are out of range.
@@ -37,8 +51,8 @@ void validate_observation_config(const ObservationConfig& config);
 [[nodiscard]] Pooling parse_pooling(std::string_view name);
 [[nodiscard]] std::string_view pooling_name(Pooling pooling);
 
-// Writes the [output * output] row-major image into `out`. `scratch` must hold window * window bytes
-// when factor() > 1 (unused otherwise); it is caller-owned so a vector of envs allocates once.
+// Writes the [output][output][channels()] row-major image into `out` (bytes() bytes). `scratch` must hold
+// scratch_bytes() bytes; it is caller-owned so a vector of envs allocates once.
 void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
                         std::span<std::uint8_t> out, std::span<std::uint8_t> scratch);
 

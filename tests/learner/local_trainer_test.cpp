@@ -131,6 +131,44 @@ TEST(LocalTrainer, ResumeEqualsUninterruptedTraining) {
   expect_same(final_state(whole.final_checkpoint), final_state(rest.final_checkpoint));
 }
 
+// A policy warm-started from a one-channel one computes the same outputs on the two-channel image (the new
+// channel's first-layer weights are zero), whatever that channel holds; other shape changes are refused.
+TEST(LocalTrainer, WarmStartOntoAGlobalChannelKeepsTheOutputs) {
+  PpoConfig one;
+  one.obs_window = 64;
+  one.obs_output = 64;
+  one.seed = 5;
+  PpoConfig two = one;
+  two.obs_global_window = 128;
+  two.seed = 6;
+  auto source = make_policy(one, 1);
+  auto target = make_policy(two, 1);
+  warm_start_policy(*target, *source);
+  std::vector<std::uint8_t> local(64 * 64), both(2 * 64 * 64);
+  std::uint32_t state = 12345;
+  for (std::size_t p = 0; p < local.size(); ++p) {
+    state = state * 1664525U + 1013904223U;
+    local[p] = static_cast<std::uint8_t>(15 * ((state >> 16) % 3));
+    both[2 * p] = local[p];
+    both[2 * p + 1] = static_cast<std::uint8_t>((state >> 8) % 31);
+  }
+  const auto a = source->forward(local, 1);
+  const std::vector<float> expected(a.begin(), a.end());
+  const auto b = target->forward(both, 1);
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(b[k], expected[k], 1e-4F) << k;
+
+  PpoConfig other = one;
+  other.obs_output = 48;
+  other.obs_window = 48;
+  auto mismatched = make_policy(other, 1);
+  try {
+    warm_start_policy(*mismatched, *source);
+    FAIL() << "a policy of another input size was warm-started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fc.weight"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LocalTrainer, ResumeRefusesAnExportWithoutOptimiserState) {
   testing::TempDir dir;
   LocalTrainOptions o = options_for(dir.file("run"));

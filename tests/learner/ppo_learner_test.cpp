@@ -42,7 +42,7 @@ TEST(PpoLearner, LearnsABandit) {
   config.reward_scale = 1.0F;
   auto policy = make_policy(config, 1);
   PpoLearner learner(config, *policy, config.seed);
-  const int pixels = policy->observation().pixels();
+  const int pixels = policy->observation().bytes();
   const std::vector<std::uint8_t> observation(static_cast<std::size_t>(pixels), 15);
   const double before = probability_of(*policy, observation, 3);
   EXPECT_NEAR(before, 1.0 / 8.0, 0.02);  // near-uniform at initialisation (logit gain 0.01)

@@ -77,3 +77,55 @@ TEST(Observation, TwoByTwoMaxPoolEqualsNaiveBlockMaximum) {
 
 }  // namespace
 }  // namespace surveyor::sim
+
+namespace surveyor::sim {
+namespace {
+
+// The two-channel image interleaves, per pixel, the local crop and the pooled global crop, each exactly as
+// the one-channel encoding of that crop would give it.
+TEST(Observation, GlobalChannelInterleavesTheLocalAndThePooledWideView) {
+  const Map map = testing::map_from_ascii({"          ", " S..#...  ", " .#....#. ", " ...#.... ", "          "});
+  EnvConfig c;
+  c.target_exposure = 1.0;
+  MappingEnv env(c);
+  env.reset(map);
+  const ObservationConfig local{8, 8, Pooling::kMax};
+  const ObservationConfig wide{32, 8, Pooling::kMean};
+  ObservationConfig both = local;
+  both.global_window = 32;
+  both.global_pooling = Pooling::kMean;
+  ASSERT_EQ(both.channels(), 2);
+  ASSERT_EQ(both.bytes(), 128);
+  std::vector<std::uint8_t> a(64), b(64), ab(128), scratch(both.scratch_bytes());
+  encode_observation(env.knowledge(), env.agent(), local, a, scratch);
+  encode_observation(env.knowledge(), env.agent(), wide, b, scratch);
+  encode_observation(env.knowledge(), env.agent(), both, ab, scratch);
+  for (std::size_t p = 0; p < 64; ++p) {
+    EXPECT_EQ(ab[2 * p], a[p]) << p;
+    EXPECT_EQ(ab[2 * p + 1], b[p]) << p;
+  }
+  EXPECT_EQ(ab[2 * (4 * 8 + 4) + 1], kAgentValue);
+  // Mean pooling of a block half free, half unknown gives a grey between the two.
+  bool grey = false;
+  for (std::size_t p = 0; p < 64; ++p)
+    grey = grey || (b[p] != kFreeValue && b[p] != kUnknownValue && b[p] != kObstacleValue && b[p] != kAgentValue);
+  EXPECT_TRUE(grey);
+}
+
+TEST(Observation, RejectsABadGlobalWindowAndAShortScratch) {
+  ObservationConfig oc{64, 64, Pooling::kMax};
+  oc.global_window = 96;  // not a multiple of 64
+  EXPECT_THROW(validate_observation_config(oc), std::invalid_argument);
+  oc.global_window = 32;  // smaller than the output
+  EXPECT_THROW(validate_observation_config(oc), std::invalid_argument);
+  oc.global_window = 128;
+  EXPECT_NO_THROW(validate_observation_config(oc));
+  const Map map = testing::empty_room(10, 10);
+  MappingEnv env(EnvConfig{});
+  env.reset(map);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(oc.bytes())), scratch(128 * 128);  // planes missing
+  EXPECT_THROW(encode_observation(env.knowledge(), env.agent(), oc, out, scratch), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace surveyor::sim
