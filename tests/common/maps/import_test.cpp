@@ -8,22 +8,14 @@
 #include "common/maps/invariants.hpp"
 #include "common/maps/render.hpp"
 #include "common/maps/stats.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace surveyor::maps {
 namespace {
 
+using surveyor::testing::error_of;
 using surveyor::testing::TempDir;
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The source tree this binary was built from (a compile definition of every test).
 std::filesystem::path source_dir() { return SURVEYOR_TEST_SOURCE_DIR; }

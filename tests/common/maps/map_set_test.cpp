@@ -7,24 +7,15 @@
 #include "common/maps/byte_io.hpp"
 #include "common/maps/generate.hpp"
 #include "common/util/atomic_file.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::maps {
 namespace {
 
+using surveyor::testing::error_of;
 using surveyor::testing::TempDir;
-
-// Message of the runtime_error `f` throws, or "" when it does not throw.
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // A map-set file around `payload`, with a correct header: lets tests store what write_map_set refuses.
 std::string container(const std::vector<std::uint8_t>& payload) {

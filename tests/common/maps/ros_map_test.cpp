@@ -5,23 +5,15 @@
 #include "common/maps/generate.hpp"
 #include "common/maps/pgm.hpp"
 #include "common/util/atomic_file.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::maps {
 namespace {
 
+using surveyor::testing::error_of;
 using surveyor::testing::TempDir;
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 constexpr const char* kYaml =
     "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"

@@ -10,11 +10,16 @@
 namespace surveyor::sim {
 namespace {
 
-TEST(Observation, AgentAtCentreAndOutsideFilledWithObstacle) {
-  const Map map = testing::map_from_ascii({"     ", " S.. ", " ... ", "     "});
+// An episode that never ends at a target, so the observation can be inspected after any move.
+EnvConfig never_done() {
   EnvConfig c;
   c.target_exposure = 1.0;
-  MappingEnv env(c);
+  return c;
+}
+
+TEST(Observation, AgentAtCentreAndOutsideFilledWithObstacle) {
+  const Map map = testing::map_from_ascii({"     ", " S.. ", " ... ", "     "});
+  MappingEnv env(never_done());
   env.reset(map);
   const ObservationConfig oc{8, 8, Pooling::kMax};
   std::vector<std::uint8_t> obs(64);
@@ -48,18 +53,10 @@ TEST(Observation, RejectsSizesThatDoNotDivide) {
   EXPECT_THROW((void)parse_pooling("min"), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace surveyor::sim
-
-namespace surveyor::sim {
-namespace {
-
 // The vectorised 2x max pool must agree with the block maximum computed naively.
 TEST(Observation, TwoByTwoMaxPoolEqualsNaiveBlockMaximum) {
   const Map map = testing::map_from_ascii({"        ", " S..#.. ", " .#.... ", " ...#.. ", "        "});
-  EnvConfig c;
-  c.target_exposure = 1.0;
-  MappingEnv env(c);
+  MappingEnv env(never_done());
   env.reset(map);
   std::vector<std::uint8_t> full(16 * 16), pooled(8 * 8), scratch(16 * 16);
   encode_observation(env.knowledge(), env.agent(), ObservationConfig{16, 16, Pooling::kMax}, full, {});
@@ -75,19 +72,11 @@ TEST(Observation, TwoByTwoMaxPoolEqualsNaiveBlockMaximum) {
   }
 }
 
-}  // namespace
-}  // namespace surveyor::sim
-
-namespace surveyor::sim {
-namespace {
-
 // The two-channel image interleaves, per pixel, the local crop and the pooled global crop, each exactly as
 // the one-channel encoding of that crop would give it.
 TEST(Observation, GlobalChannelInterleavesTheLocalAndThePooledWideView) {
   const Map map = testing::map_from_ascii({"          ", " S..#...  ", " .#....#. ", " ...#.... ", "          "});
-  EnvConfig c;
-  c.target_exposure = 1.0;
-  MappingEnv env(c);
+  MappingEnv env(never_done());
   env.reset(map);
   const ObservationConfig local{8, 8, Pooling::kMax};
   const ObservationConfig wide{32, 8, Pooling::kMean};
