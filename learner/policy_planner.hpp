@@ -39,7 +39,7 @@ class PolicyPlanner final : public planning::Planner {
   std::optional<int> act(const planning::PlannerInput& input) override;
 
   // Moves decided by the fallback planner since construction (over all episodes).
-  [[nodiscard]] std::int64_t fallback_moves() const { return fallback_moves_; }
+  [[nodiscard]] std::int64_t fallback_moves() const override { return fallback_moves_; }
 
  private:
   std::unique_ptr<rl::Policy> policy_;

@@ -46,7 +46,9 @@ EvalSummary summarize(const EvalRun& run) {
   double exposure = 0.0;
   double decision = 0.0;
   long total_steps = 0;
+  long fallback_moves = 0;
   for (const auto& e : run.episodes) {
+    fallback_moves += e.fallback_moves;
     if (e.success) steps.push_back(e.steps);
     exposure += e.final_exposure;
     decision += e.decision_seconds;
@@ -59,6 +61,7 @@ EvalSummary summarize(const EvalRun& run) {
   s.std_steps = ms.std;
   s.mean_final_exposure = s.maps > 0 ? exposure / s.maps : 0.0;
   s.mean_decision_ms = total_steps > 0 ? 1e3 * decision / static_cast<double>(total_steps) : 0.0;
+  s.fallback_share = total_steps > 0 ? static_cast<double>(fallback_moves) / static_cast<double>(total_steps) : 0.0;
   return s;
 }
 
@@ -72,6 +75,7 @@ nlohmann::json to_json(const EvalRun& run) {
                         {"success", e.success},
                         {"gave_up", e.gave_up},
                         {"collisions", e.collisions},
+                        {"fallback_moves", e.fallback_moves},
                         {"final_exposure", e.final_exposure},
                         {"exposure_curve", e.exposure_curve},
                         {"path", path}});
@@ -89,7 +93,8 @@ nlohmann::json to_json(const EvalRun& run) {
             {"mean_steps", s.mean_steps},
             {"std_steps", s.std_steps},
             {"mean_final_exposure", s.mean_final_exposure},
-            {"mean_decision_ms", s.mean_decision_ms}}},
+            {"mean_decision_ms", s.mean_decision_ms},
+            {"fallback_share", s.fallback_share}}},
           {"episodes", episodes}};
 }
 
@@ -109,6 +114,7 @@ EvalRun eval_run_from_json(const nlohmann::json& j, std::string_view source) {
     e.steps = field<int>(episodes[i], "steps", where);
     e.success = field<bool>(episodes[i], "success", where);
     e.final_exposure = field<double>(episodes[i], "final_exposure", where);
+    if (episodes[i].contains("fallback_moves")) e.fallback_moves = field<int>(episodes[i], "fallback_moves", where);
     if (episodes[i].contains("exposure_curve")) e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
     run.episodes.push_back(std::move(e));
   }
@@ -183,9 +189,11 @@ std::string format_compare_table(const std::vector<CompareRow>& rows) {
 }
 
 std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
+  const std::string fallback = s.fallback_share > 0.0 ? fmt::format("  fallback {:.1f}% of moves", 100 * s.fallback_share) : "";
   return fmt::format("{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  decision {:.3f} ms/step",
                      run.planner, 100 * run.target, s.maps, 100 * s.success_rate, s.mean_steps, s.std_steps,
-                     100 * s.mean_final_exposure, s.mean_decision_ms);
+                     100 * s.mean_final_exposure, s.mean_decision_ms) +
+         fallback;
 }
 
 }  // namespace surveyor::tools

@@ -28,6 +28,7 @@ struct EvalSummary {
   double std_steps = 0.0;            // population std over successful episodes
   double mean_final_exposure = 0.0;  // over all episodes
   double mean_decision_ms = 0.0;     // planner time per step
+  double fallback_share = 0.0;       // fraction of all moves decided by the planner's fallback
 };
 
 [[nodiscard]] EvalSummary summarize(const EvalRun& run);

@@ -8,6 +8,7 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
   sim::MappingEnv env(config);
   sim::StepResult r = env.reset(map);
   planner.reset();
+  const std::int64_t fallback_before = planner.fallback_moves();
   EpisodeRecord rec;
   rec.map_id = map.name;
   rec.exposure_curve.push_back(static_cast<float>(env.exposure()));
@@ -27,6 +28,7 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
     rec.path.push_back(env.agent());
   }
   rec.steps = env.steps();
+  rec.fallback_moves = static_cast<int>(planner.fallback_moves() - fallback_before);
   rec.success = r.success;
   rec.final_exposure = env.exposure();
   rec.decision_seconds = std::chrono::duration<double>(thinking).count();

@@ -15,6 +15,7 @@ struct EpisodeRecord {
   bool success = false;  // target exposure reached within max_steps
   bool gave_up = false;  // the planner had nothing left to explore before the end
   int collisions = 0;
+  int fallback_moves = 0;  // moves the planner's fallback decided (Planner::fallback_moves)
   double final_exposure = 0.0;
   std::vector<float> exposure_curve;          // exposure after reset and after every step: [steps + 1]
   std::vector<Cell> path;                     // agent cells, start first: [steps + 1]

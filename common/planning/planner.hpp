@@ -2,6 +2,7 @@
 // A motion planner chooses the agent's next move from what the agent knows: the knowledge map (observed
 // cells, or observed + predicted cells for the "+pred" planners), its cell, and its sensor. It never sees
 // the true map.
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -30,6 +31,9 @@ class Planner {
   // The next action (0..7), or nullopt when the planner has nothing left to explore (no reachable
   // frontier): the episode cannot make progress and the caller should end it.
   virtual std::optional<int> act(const PlannerInput& input) = 0;
+  // Moves another planner decided on this one's behalf since construction (the PPO policy's frontier
+  // fallback), so an evaluation shows how much of a result leans on the baseline.
+  [[nodiscard]] virtual std::int64_t fallback_moves() const { return 0; }
 };
 
 }  // namespace surveyor::planning

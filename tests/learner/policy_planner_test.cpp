@@ -62,6 +62,7 @@ TEST(PolicyPlanner, FallbackTakesOverAfterTheStallAndKeepsControl) {
   // planner every remaining move: handing back at the first new cell would have sent the agent west again.
   EXPECT_LE(r.steps - planner.fallback_moves(), options.fallback_after + 1);
   EXPECT_GE(planner.fallback_moves(), 20);
+  EXPECT_EQ(r.fallback_moves, planner.fallback_moves());
   for (std::size_t i = 1; i < r.path.size(); ++i) EXPECT_GE(r.path[i].x, r.path[i - 1].x) << "moved west at step " << i;
 }
 

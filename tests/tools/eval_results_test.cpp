@@ -32,6 +32,19 @@ TEST(EvalResults, SummaryAveragesStepsOverSuccessfulEpisodes) {
   EXPECT_DOUBLE_EQ(s.mean_steps, 150.0);
   EXPECT_DOUBLE_EQ(s.std_steps, 50.0);
   EXPECT_NEAR(s.mean_final_exposure, (0.99 * 2 + 0.9) / 3, 1e-12);
+  EXPECT_EQ(s.fallback_share, 0.0);
+  EXPECT_EQ(format_summary_line(make_run("frontier", {{100, true}}), s).find("fallback"), std::string::npos);
+}
+
+TEST(EvalResults, FallbackShareIsOverAllMovesAndRoundTrips) {
+  EvalRun run = make_run("ppo", {{100, true}, {300, false}});
+  run.episodes[0].fallback_moves = 20;
+  run.episodes[1].fallback_moves = 180;
+  const EvalSummary s = summarize(run);
+  EXPECT_DOUBLE_EQ(s.fallback_share, 200.0 / 400.0);
+  EXPECT_NE(format_summary_line(run, s).find("fallback 50.0% of moves"), std::string::npos) << format_summary_line(run, s);
+  const EvalRun back = eval_run_from_json(to_json(run), "x.json");
+  EXPECT_EQ(back.episodes[1].fallback_moves, 180);
 }
 
 TEST(EvalResults, CompareUsesMapsWhereEveryPlannerSucceeded) {
