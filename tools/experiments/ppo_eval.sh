@@ -2,7 +2,8 @@
 # tools/experiments/ppo_eval.sh CHECKPOINT NAME: the PPO rows of docs/RESULTS.md. Evaluates a policy checkpoint
 # on the 100 held-out d1 maps (seed 1000) at 98% and 85%: greedy and sampled, each alone and with the frontier fallback,
 # against the cost-utility frontier planner on the same maps; writes JSON runs and the compare tables to
-# out/ppo_eval/NAME/. SURVEYOR_BIN picks another surveyor binary (default build/bin/surveyor).
+# out/ppo_eval/NAME/. SURVEYOR_BIN picks another surveyor binary (default build/bin/surveyor); FALLBACK_AFTER the
+# fallback trigger (default 1, tuned on the d1 tuning maps, seed 100: out/fallback_tune, docs/RESULTS.md).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [[ $# -eq 2 ]] || { echo "usage: $0 CHECKPOINT NAME" >&2; exit 2; }
@@ -18,9 +19,9 @@ for target in 0.98 0.85; do
   [[ -f $frontier ]] || $bin eval --maps "$maps" --planner frontier --target $target --json "$frontier"
   $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --target $target --json "$out/ppo_$target.json"
   $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --sample --target $target --json "$out/ppo_sampled_$target.json"
-  $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --fallback-after 10 --target $target \
+  $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --fallback-after "${FALLBACK_AFTER:-1}" --target $target \
     --json "$out/ppo_greedy_fallback_$target.json"
-  $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --sample --fallback-after 10 --target $target \
+  $bin eval --maps "$maps" --planner ppo --checkpoint "$checkpoint" --sample --fallback-after "${FALLBACK_AFTER:-1}" --target $target \
     --json "$out/ppo_fallback_$target.json"
   $bin eval --compare "$frontier" "$out/ppo_$target.json" "$out/ppo_sampled_$target.json" \
     "$out/ppo_greedy_fallback_$target.json" "$out/ppo_fallback_$target.json" | tee "$out/compare_$target.txt"
