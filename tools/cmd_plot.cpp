@@ -27,6 +27,7 @@ namespace {
 struct PlotOptions {
   std::vector<std::string> metrics;
   std::vector<std::string> labels;
+  std::vector<double> offsets;  // env steps added to each run's global_step (a run warm-started from another)
   double baseline_steps = std::nan("");
   std::string baseline_label = "frontier";
   std::string out;
@@ -38,7 +39,7 @@ struct Series {
   std::vector<double> steps, success, exposure, length;  // length NaN where no episode succeeded yet
 };
 
-Series read_series(const std::string& path, const std::string& label) {
+Series read_series(const std::string& path, const std::string& label, double offset) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("plot-curve: cannot open {}", path));
   Series s;
@@ -49,7 +50,7 @@ Series read_series(const std::string& path, const std::string& label) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
-      s.steps.push_back(j.at("global_step").get<double>());
+      s.steps.push_back(offset + j.at("global_step").get<double>());
       const auto& sr = j.at("charts/success_rate");
       const auto& len = j.at("charts/steps_to_target");
       s.success.push_back(sr.is_number() ? 100.0 * sr.get<double>() : 0.0);
@@ -128,11 +129,14 @@ int run_plot(const PlotOptions& o) {
   if (!o.labels.empty() && o.labels.size() != o.metrics.size()) {
     throw std::invalid_argument(fmt::format("plot-curve: {} --label for {} --metrics", o.labels.size(), o.metrics.size()));
   }
+  if (!o.offsets.empty() && o.offsets.size() != o.metrics.size()) {
+    throw std::invalid_argument(fmt::format("plot-curve: {} --offset for {} --metrics", o.offsets.size(), o.metrics.size()));
+  }
   if (o.smooth < 1) throw std::invalid_argument(fmt::format("plot-curve: --smooth {} must be >= 1", o.smooth));
   std::vector<Series> series;
   double x_max = 1.0, len_max = std::isfinite(o.baseline_steps) ? o.baseline_steps : 0.0;
   for (std::size_t i = 0; i < o.metrics.size(); ++i) {
-    Series s = read_series(o.metrics[i], o.labels.empty() ? o.metrics[i] : o.labels[i]);
+    Series s = read_series(o.metrics[i], o.labels.empty() ? o.metrics[i] : o.labels[i], o.offsets.empty() ? 0.0 : o.offsets[i]);
     s.success = moving_average(s.success, o.smooth);
     s.length = moving_average(s.length, o.smooth);
     s.exposure = moving_average(s.exposure, o.smooth);
@@ -161,6 +165,7 @@ void add_plot_curve_command(CLI::App& app, CommandTable& table) {
   CLI::App* cmd = app.add_subcommand("plot-curve", "plot learning curves (success rate, steps to target) from metrics.jsonl");
   cmd->add_option("--metrics", o->metrics, "a run's metrics.jsonl (repeat for several runs)");
   cmd->add_option("--label", o->labels, "legend label per --metrics");
+  cmd->add_option("--offset", o->offsets, "env steps to add to each run's x axis (one per --metrics: a run started from another's weights)");
   cmd->add_option("--baseline-steps", o->baseline_steps, "draw the baseline planner's mean steps to target");
   cmd->add_option("--baseline-label", o->baseline_label, "legend of the baseline line")->capture_default_str();
   cmd->add_option("--smooth", o->smooth, "moving average over this many records")->capture_default_str();

@@ -80,7 +80,8 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --sample --fallback-after 5 --max-steps 50");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("frontier fallback"), std::string::npos) << r.output;
-  r = run_surveyor(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label run --baseline-steps 100 --out " + dir.file("c.png").string());
+  r = run_surveyor(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label run --offset 1000 --baseline-steps 100 --out " +
+                            dir.file("c.png").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("c.png")));
   expect_cli_failure(dir, "eval --maps " + set + " --planner ppo", "needs --checkpoint");
@@ -91,6 +92,7 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   expect_cli_failure(dir, "plot-curve --metrics " + dir.write("bad.jsonl", "{\"global_step\": 1}\n").string() + " --out x.png",
                      "bad.jsonl line 1");
   expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label a --label b --out x.png", "2 --label for 1");
+  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --offset 1 --offset 2 --out x.png", "2 --offset for 1");
   expect_cli_failure(dir, "train --local --maps " + set + " --learning_rate=fast", "learning_rate");
   expect_cli_failure(dir, "train --local --maps " + set + " --no_such_field=1", "no_such_field");
   expect_cli_failure(dir, "train --local --maps " + set + " --target 2", "target_exposure");
