@@ -1,0 +1,204 @@
+#include "common/predict/dataset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "common/grid/moves.hpp"
+#include "common/nn/rng.hpp"
+#include "common/planning/frontier_planner.hpp"
+
+namespace surveyor::predict {
+namespace {
+
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t episode_seed(std::uint64_t seed, int map, int episode) {
+  return mix(mix(mix(seed) ^ static_cast<std::uint64_t>(map)) ^ static_cast<std::uint64_t>(episode));
+}
+
+int uniform_int(nn::Rng& rng, int n) { return static_cast<int>(rng.uniform() * n) % n; }
+
+Sample snapshot(const sim::MappingEnv& env, int map, Explorer explorer) {
+  const std::uint8_t* v = env.knowledge().values();
+  return Sample{.map = map,
+                .exposure = static_cast<float>(env.exposure()),
+                .explorer = explorer,
+                .observed = std::vector<std::uint8_t>(v, v + env.truth().cell_count())};
+}
+
+Cell random_free_cell(const Map& map, nn::Rng& rng) {
+  std::vector<int> free;
+  for (int i = 0; i < map.cell_count(); ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (map.building[u] != 0 && map.obstacle[u] == 0) free.push_back(i);
+  }
+  const int i = free[static_cast<std::size_t>(uniform_int(rng, static_cast<int>(free.size())))];
+  return Cell{i % map.width, i / map.width};
+}
+
+// Actions allowed on the known map (unknown and obstacle cells block).
+int random_walk_action(const sim::MappingEnv& env, int previous, double persistence, nn::Rng& rng,
+                       std::vector<std::uint8_t>& blocked) {
+  const auto& k = env.knowledge();
+  const auto n = static_cast<std::size_t>(k.width() * k.height());
+  blocked.resize(n);
+  for (std::size_t i = 0; i < n; ++i) blocked[i] = k.values()[i] != sim::kFreeValue ? 1 : 0;
+  int allowed[kNumMoves];
+  int count = 0;
+  for (int a = 0; a < kNumMoves; ++a) {
+    if (move_allowed(blocked.data(), k.width(), k.height(), env.agent(), a)) allowed[count++] = a;
+  }
+  const double keep = rng.uniform();
+  if (previous >= 0 && keep < persistence && std::find(allowed, allowed + count, previous) != allowed + count) return previous;
+  return count == 0 ? uniform_int(rng, kNumMoves) : allowed[uniform_int(rng, count)];
+}
+
+void run_episode(const Map& map, int map_index, int episode, const DatasetConfig& c, std::vector<Sample>& out) {
+  nn::Rng rng(episode_seed(c.seed, map_index, episode));
+  sim::EnvConfig env_config;
+  env_config.max_steps = c.max_steps;
+  env_config.target_exposure = 1.0;
+  sim::MappingEnv env(env_config);
+  const Cell start = c.random_start ? random_free_cell(map, rng) : map.start;
+  env.reset(map, start);
+  const bool walk = rng.uniform() < c.random_walk_fraction;
+  std::vector<double> marks(static_cast<std::size_t>(c.snapshots_per_episode));
+  for (double& m : marks) {
+    m = walk ? 1.0 + std::floor(rng.uniform() * c.max_steps) : c.min_exposure + rng.uniform() * (c.max_exposure - c.min_exposure);
+  }
+  std::sort(marks.begin(), marks.end());
+  std::size_t next = 0;
+  int last_snapshot_step = -1;
+  auto take_due = [&](double progress, Explorer e) {
+    bool due = false;
+    while (next < marks.size() && progress >= marks[next]) {
+      due = true;
+      ++next;
+    }
+    if (due && env.steps() != last_snapshot_step) {
+      out.push_back(snapshot(env, map_index, e));
+      last_snapshot_step = env.steps();
+    }
+  };
+  if (walk) {
+    std::vector<std::uint8_t> blocked;
+    int previous = -1;
+    while (next < marks.size() && !env.done()) {
+      previous = random_walk_action(env, previous, c.walk_persistence, rng, blocked);
+      env.step(previous);
+      take_due(env.steps(), Explorer::kRandomWalk);
+    }
+    return;
+  }
+  planning::FrontierConfig frontier;
+  if (c.nearest_frontier) frontier.mode = planning::FrontierMode::kNearest;
+  planning::FrontierPlanner planner(frontier);
+  planner.reset();
+  take_due(env.exposure(), Explorer::kFrontier);
+  while (next < marks.size() && !env.done()) {
+    const auto action = planner.act(planning::PlannerInput{env.knowledge(), env.agent(), env.rays()});
+    if (!action) break;
+    env.step(*action);
+    take_due(env.exposure(), Explorer::kFrontier);
+  }
+}
+
+}  // namespace
+
+void validate(const DatasetConfig& c) {
+  auto fail = [](const char* field, auto value) {
+    throw std::invalid_argument(fmt::format("dataset config: {} = {} is out of range", field, value));
+  };
+  if (c.episodes_per_map < 1) fail("episodes_per_map", c.episodes_per_map);
+  if (c.snapshots_per_episode < 1) fail("snapshots_per_episode", c.snapshots_per_episode);
+  if (!(c.min_exposure >= 0.0 && c.min_exposure <= 1.0)) fail("min_exposure", c.min_exposure);
+  if (!(c.max_exposure >= c.min_exposure && c.max_exposure <= 1.0)) fail("max_exposure", c.max_exposure);
+  if (!(c.random_walk_fraction >= 0.0 && c.random_walk_fraction <= 1.0)) fail("random_walk_fraction", c.random_walk_fraction);
+  if (!(c.walk_persistence >= 0.0 && c.walk_persistence <= 1.0)) fail("walk_persistence", c.walk_persistence);
+  if (c.max_steps < 1) fail("max_steps", c.max_steps);
+}
+
+Dataset make_dataset(std::vector<Map> maps, const DatasetConfig& config, int threads) {
+  validate(config);
+  if (threads < 1) throw std::invalid_argument(fmt::format("make_dataset: threads = {}", threads));
+  Dataset d;
+  d.maps = std::move(maps);
+  std::vector<std::vector<Sample>> per_map(d.maps.size());
+  auto work = [&](std::size_t first) {
+    for (std::size_t m = first; m < d.maps.size(); m += static_cast<std::size_t>(threads)) {
+      for (int e = 0; e < config.episodes_per_map; ++e) run_episode(d.maps[m], static_cast<int>(m), e, config, per_map[m]);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, static_cast<std::size_t>(t));
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& samples : per_map) {
+    for (auto& s : samples) d.samples.push_back(std::move(s));
+  }
+  return d;
+}
+
+std::vector<Sample> frontier_snapshots(const Map& map, int map_index, std::span<const double> levels,
+                                       const sim::EnvConfig& config) {
+  sim::EnvConfig c = config;
+  c.target_exposure = 1.0;
+  sim::MappingEnv env(c);
+  env.reset(map);
+  planning::FrontierPlanner planner(planning::FrontierConfig{});
+  planner.reset();
+  std::vector<Sample> out;
+  std::size_t next = 0;
+  while (next < levels.size()) {
+    if (env.exposure() >= levels[next]) {
+      out.push_back(snapshot(env, map_index, Explorer::kFrontier));
+      ++next;
+      continue;
+    }
+    if (env.done()) break;
+    const auto action = planner.act(planning::PlannerInput{env.knowledge(), env.agent(), env.rays()});
+    if (!action) break;
+    env.step(*action);
+  }
+  return out;
+}
+
+std::pair<int, int> symmetric_size(int width, int height, int s) {
+  return (s & 1) != 0 ? std::pair{height, width} : std::pair{width, height};
+}
+
+void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out) {
+  if (s < 0 || s >= kSymmetries || in.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) ||
+      out.size() != in.size()) {
+    throw std::invalid_argument(fmt::format("apply_symmetry: symmetry {} of {}x{} with {} cells in, {} out", s, width, height,
+                                            in.size(), out.size()));
+  }
+  const int turns = s & 3;
+  const bool flip = (s & 4) != 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      int tx = flip ? width - 1 - x : x;
+      int ty = y;
+      int w = width;
+      int h = height;
+      for (int r = 0; r < turns; ++r) {  // a quarter turn clockwise: (x, y) in w x h -> (h - 1 - y, x) in h x w
+        const int nx = h - 1 - ty;
+        ty = tx;
+        tx = nx;
+        std::swap(w, h);
+      }
+      out[static_cast<std::size_t>(ty * w + tx)] = in[static_cast<std::size_t>(y * width + x)];
+    }
+  }
+}
+
+}  // namespace surveyor::predict
