@@ -8,6 +8,7 @@ add_library(surveyor_tools STATIC
   cmd_plot.cpp
   cmd_launch.cpp
   cmd_monitor.cpp
+  cmd_bench.cpp
   run_status.cpp
   supervisor.cpp
   eval_results.cpp
@@ -15,7 +16,8 @@ add_library(surveyor_tools STATIC
   path_figure.cpp
   planner_factory.cpp)
 surveyor_target_defaults(surveyor_tools)
-target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner surveyor_distributed CLI11::CLI11 opencv_imgproc)
+target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner surveyor_distributed surveyor_nn_workloads CLI11::CLI11
+                                            opencv_imgproc)
 
 add_executable(surveyor main.cpp)
 surveyor_target_defaults(surveyor)
