@@ -18,6 +18,7 @@ namespace {
 // encoding, on d1 maps; episodes restart on the next map when they end.
 void BM_StepAndEncode(benchmark::State& state) {
   std::vector<Map> buildings;
+  buildings.reserve(16);
   for (int i = 0; i < 16; ++i) buildings.push_back(maps::generate_map(maps::MapKind::kD1, 424242, i));
   sim::EnvConfig config;
   config.max_steps = 400;
