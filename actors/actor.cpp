@@ -52,7 +52,7 @@ ActorResult run_actor(const ActorOptions& o) {
   dds::Participant participant;
   dds::RunScope run(participant, o.run);
   dds::Reader<wire::WeightsTopic> weights_reader(run, dds::weights_qos());
-  dds::Writer<wire::TrajectoryTopic> chunk_writer(run, dds::trajectory_qos(rc.dist.trajectory_limits()));
+  dds::Writer<wire::TrajectoryTopic> chunk_writer(run, dds::trajectory_qos(learner::trajectory_limits(rc)));
   dds::Writer<wire::ActorStatusTopic> heartbeat_writer(run, dds::status_qos());
 
   ActorResult result;
@@ -61,6 +61,12 @@ ActorResult run_actor(const ActorOptions& o) {
   auto last_heartbeat = Clock::now() - std::chrono::hours(1);
   auto learner_seen = Clock::now();  // start counts as "seen": the learner may come up after the actor
   bool have_weights = false;
+  // Chunks sent with the weights loaded last. At most one learner batch per version: an actor that runs
+  // further ahead of a busy learner only queues chunks that are stale by the time they are trained on (and
+  // takes CPU from the learner on a shared host); it waits for the next version instead. Any new weights
+  // sample starts a new count, also an older version (a learner resumed from a checkpoint).
+  const auto per_version = static_cast<std::uint64_t>(learner::chunks_per_batch(rc));
+  std::uint64_t sent_with_version = 0;
   auto stop_requested = [&] { return o.stop != nullptr && o.stop->load(); };
 
   auto send_heartbeat = [&](bool force) {
@@ -88,6 +94,7 @@ ActorResult run_actor(const ActorOptions& o) {
       learner::load_wire_weights(w, *policy);  // throws on a layout mismatch: a config error, fatal
       if (!have_weights) spdlog::info("actor '{}': got weights v{} (update {})", o.actor_id, w.version, w.learner_update);
       have_weights = true;
+      sent_with_version = 0;
       result.last_version = w.version;
       ++result.weight_updates;
     }
@@ -105,7 +112,7 @@ ActorResult run_actor(const ActorOptions& o) {
       break;
     }
     send_heartbeat(false);
-    if (!have_weights) {
+    if (!have_weights || sent_with_version >= per_version) {
       (void)weights_reader.wait_for_data(std::chrono::milliseconds(100));
       continue;
     }
@@ -122,6 +129,7 @@ ActorResult run_actor(const ActorOptions& o) {
       break;
     }
     ++result.chunks;
+    ++sent_with_version;
     heartbeat.episodes += chunk.episodes.size();
     send_heartbeat(false);
   }

@@ -33,6 +33,8 @@ class ChunkIntake {
 
   // Checks `chunk` against the limits and `current_version`; an accepted chunk is written into `out`.
   Outcome offer(const wire::TrajectoryChunk& chunk, std::uint64_t current_version, rl::RolloutChunk& out);
+  // Counts a chunk the learner discarded before offering it (its backlog was full): a drop, like a stale one.
+  void drop_unoffered() { ++dropped_; }
 
   [[nodiscard]] std::uint64_t accepted() const { return accepted_; }
   [[nodiscard]] std::uint64_t dropped() const { return dropped_; }

@@ -1,5 +1,6 @@
 #include "learner/distributed_config.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -80,5 +81,17 @@ wire::ChunkLimits chunk_limits(const PpoConfig& config) {
 }
 
 int actor_envs(const RunConfig& config) { return config.dist.actor_envs > 0 ? config.dist.actor_envs : config.ppo.num_envs; }
+
+int chunks_per_batch(const RunConfig& config) {
+  const int envs = actor_envs(config);
+  return (config.ppo.num_envs + envs - 1) / envs;
+}
+
+dds::TrajectoryLimits trajectory_limits(const RunConfig& config) {
+  dds::TrajectoryLimits limits = config.dist.trajectory_limits();
+  limits.max_samples_per_actor = std::max(limits.max_samples_per_actor, chunks_per_batch(config) + 1);
+  limits.max_samples = std::max(limits.max_samples, limits.max_samples_per_actor);
+  return limits;
+}
 
 }  // namespace surveyor::learner

@@ -52,5 +52,12 @@ void save_run_config(const std::filesystem::path& path, const RunConfig& config)
 [[nodiscard]] wire::ChunkLimits chunk_limits(const PpoConfig& config);
 // Envs per actor.
 [[nodiscard]] int actor_envs(const RunConfig& config);
+// Chunks of one actor that fill one learner batch: ceil(num_envs / actor_envs). An actor sends at most this
+// many chunks with one weights version, then waits for the next (actors/actor.hpp).
+[[nodiscard]] int chunks_per_batch(const RunConfig& config);
+// The trajectory QoS limits both sides use: trajectory_max_per_actor, raised to chunks_per_batch + 1 so that
+// an actor's chunks of one weights version always fit in the learner's reader (a full reader would stall
+// Cyclone's receive thread for every topic, see docs/TRANSPORT.md), and trajectory_max_samples at least that.
+[[nodiscard]] dds::TrajectoryLimits trajectory_limits(const RunConfig& config);
 
 }  // namespace surveyor::learner

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -131,12 +133,21 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   dds::Participant participant;
   dds::RunScope run(participant, options.run);
   dds::Writer<wire::WeightsTopic> weights_writer(run, dds::weights_qos());
-  dds::Reader<wire::TrajectoryTopic> chunk_reader(run, dds::trajectory_qos(rc.dist.trajectory_limits()));
+  const dds::TrajectoryLimits limits = trajectory_limits(rc);
+  std::optional<dds::Reader<wire::TrajectoryTopic>> chunk_reader;
+  chunk_reader.emplace(run, dds::trajectory_qos(limits));
   dds::Reader<wire::ActorStatusTopic> heartbeat_reader(run, dds::status_qos());
   dds::Writer<wire::LearnerStatusTopic> status_writer(run, dds::status_qos());
   dds::WaitSet waitset(participant);
-  waitset.attach(chunk_reader.data_condition(), 1);
+  waitset.attach(chunk_reader->data_condition(), 1);
   waitset.attach(heartbeat_reader.data_condition(), 2);
+  // The trajectory reader is deleted before anything else, also when an exception unwinds: while its history
+  // is full, Cyclone 0.10's receive thread retries the delivery every 10 ms and deleting any other entity
+  // waits for that thread, for ever (cyclonedds PR #161: "delete the offending reader first").
+  struct DeleteFirst {
+    std::optional<dds::Reader<wire::TrajectoryTopic>>& reader;
+    ~DeleteFirst() { reader.reset(); }
+  } delete_first{chunk_reader};
 
   wire::PolicyWeights weights;
   auto publish_weights = [&] {
@@ -173,6 +184,30 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   EpisodeWindow window(200);
   std::uint64_t episodes = 0;
   std::vector<wire::TrajectoryChunk> pool;
+  // Chunks taken off DDS but not yet offered to the intake, newest weights version first (arrival order
+  // within a version). The learner empties its DDS reader every pass and right before each update, so the
+  // reader's history never fills (a full one stalls Cyclone's receive thread for every topic: heartbeats,
+  // acks). Batches take the freshest chunks: with more actors than one update needs, the surplus is the
+  // oldest, which ages out (dropped as stale) instead of pushing the policy lag up. At most
+  // trajectory_max_samples wait here; beyond that the oldest are dropped (counted).
+  std::deque<wire::TrajectoryChunk> backlog;
+  const auto backlog_limit = static_cast<std::size_t>(limits.max_samples);
+  auto drain = [&] {
+    bool added = false;
+    for (;;) {
+      const std::size_t n = chunk_reader->take_into(pool, 32);
+      for (std::size_t i = 0; i < n; ++i) backlog.push_back(std::move(pool[i]));
+      added = added || n > 0;
+      if (n < 32) break;
+    }
+    if (!added) return;
+    std::stable_sort(backlog.begin(), backlog.end(),
+                     [](const wire::TrajectoryChunk& x, const wire::TrajectoryChunk& y) { return x.policy_version > y.policy_version; });
+    while (backlog.size() > backlog_limit) {
+      backlog.pop_back();
+      intake.drop_unoffered();
+    }
+  };
   std::vector<rl::RolloutChunk> batch;
   std::size_t batch_chunks = 0;
   std::size_t batch_transitions = 0;
@@ -206,13 +241,15 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     // Take chunks one at a time until the batch is full: what is not taken stays in DDS, bounded, and
     // pushes back on the actors.
     if (batch_transitions < batch_size) {
-      (void)waitset.wait(std::chrono::milliseconds(100));
-      while (batch_transitions < batch_size && chunk_reader.take_into(pool, 1) == 1) {
+      if (backlog.empty()) (void)waitset.wait(std::chrono::milliseconds(100));
+      drain();
+      while (batch_transitions < batch_size && !backlog.empty()) {
         if (batch.size() == batch_chunks) batch.emplace_back();
-        if (intake.offer(pool[0], counters.policy_version, batch[batch_chunks]) == ChunkIntake::Outcome::kAccepted) {
+        if (intake.offer(backlog.front(), counters.policy_version, batch[batch_chunks]) == ChunkIntake::Outcome::kAccepted) {
           batch_transitions += batch[batch_chunks].transitions();
           ++batch_chunks;
         }
+        backlog.pop_front();
       }
     }
     for (const auto& hb : heartbeat_reader.take_all()) roster.heard(hb);
@@ -227,7 +264,9 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
       continue;
     }
 
-    // One PPO update on the batch.
+    // One PPO update on the batch. During it only chunks of the current version arrive, at most
+    // chunks_per_batch per actor (the actors' cap), which the reader's per-actor limit holds.
+    drain();
     const std::span<const rl::RolloutChunk> chunks(batch.data(), batch_chunks);
     const UpdateMetrics m = learner.update(chunks, counters.updates + 1, total_updates);
     ++counters.updates;
@@ -284,6 +323,7 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     if (config.checkpoint_every > 0 && counters.updates % config.checkpoint_every == 0) save();
   }
   result.stopped = stop_requested();
+  chunk_reader.reset();  // no more chunks: actors see the reader go at once
   if (result.final_checkpoint.empty() || result.final_checkpoint.filename() != fmt::format("update_{:07d}.safetensors", counters.updates)) {
     save();
   }
