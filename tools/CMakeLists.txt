@@ -8,6 +8,7 @@ add_library(surveyor_tools STATIC
   cmd_plot.cpp
   cmd_launch.cpp
   cmd_monitor.cpp
+  cmd_predictor.cpp
   cmd_bench.cpp
   run_status.cpp
   supervisor.cpp

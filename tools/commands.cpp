@@ -19,6 +19,7 @@ void register_commands(CLI::App& app, CommandTable& table) {
   add_plot_curve_command(app, table);
   add_launch_command(app, table);
   add_monitor_command(app, table);
+  add_predictor_commands(app, table);
   add_bench_command(app, table);
 }
 

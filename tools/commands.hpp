@@ -31,6 +31,7 @@ void add_train_command(CLI::App& app, CommandTable& table);  // tools/cmd_train.
 void add_plot_curve_command(CLI::App& app, CommandTable& table);  // tools/cmd_plot.cpp
 void add_launch_command(CLI::App& app, CommandTable& table);  // tools/cmd_launch.cpp
 void add_monitor_command(CLI::App& app, CommandTable& table);  // tools/cmd_monitor.cpp
+void add_predictor_commands(CLI::App& app, CommandTable& table);  // tools/cmd_predictor.cpp
 void add_bench_command(CLI::App& app, CommandTable& table);  // tools/cmd_bench.cpp
 
 }  // namespace surveyor::tools
