@@ -5,3 +5,6 @@ add_dependencies(test_cli surveyor)
 # surveyor launch / monitor with the real learner and actor executables.
 surveyor_add_test(test_launch SOURCES launch_cli_test.cpp LIBS surveyor_distributed surveyor_maps)
 add_dependencies(test_launch surveyor surveyor-learner surveyor-actor)
+# The map predictor's commands (train-predictor, eval-predictor, tune-predictor) with the real binary.
+surveyor_add_test(test_predictor_cli SOURCES predictor_cli_test.cpp LIBS surveyor_util nlohmann_json::nlohmann_json)
+add_dependencies(test_predictor_cli surveyor)

@@ -1,0 +1,92 @@
+// The real `surveyor train-predictor`, `eval-predictor` and `tune-predictor` end to end on tiny inputs
+// (a 2 + 2-layer network, a few steps), resuming, and every bad input exiting 1 naming the file or field.
+#include <algorithm>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/util/atomic_file.hpp"
+#include "tests/support/cli.hpp"
+
+namespace surveyor {
+namespace {
+
+using testing::expect_cli_failure;
+using testing::run_surveyor;
+using testing::TempDir;
+
+const std::string kTiny =
+    " --channels=4,8 --strides=2,2 --batch_size=2 --total_steps=4 --eval_every=2 --validation_samples=4"
+    " --snapshots_per_episode=2 --validation_fraction=0.34 --tune_maps=2 --tune_levels=0.2,0.4 --threads=1";
+
+TEST(PredictorCli, TrainsTunesEvaluatesAndResumes) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 5 --seed 1 --out " + set).exit_code, 0);
+  const std::string run = dir.file("run").string();
+  auto r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + run + kTiny);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("delta_free"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("training observations from 3 maps"), std::string::npos) << r.output;  // 2 of 5 validate
+  const std::string metrics = read_file(dir.file("run/metrics.jsonl"));
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 3);  // steps 2 and 4, then the tuning record
+  const auto first = nlohmann::json::parse(metrics.substr(0, metrics.find('\n')));
+  EXPECT_EQ(first.at("step"), 2);
+  EXPECT_TRUE(first.contains("losses/val_bce_unobserved"));
+  ASSERT_TRUE(std::filesystem::exists(dir.file("run/predictor.safetensors")));
+
+  const std::string json = dir.file("eval.json").string();
+  r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + run + "/predictor.safetensors --levels 0.2,0.4 --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("synthesized"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("trained on this map set"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(j.at("levels").size(), 2U);
+  const auto& level = j.at("levels")[1];
+  EXPECT_EQ(level.at("level"), 0.4);
+  EXPECT_EQ(level.at("maps"), 5);
+  for (const char* cls : {"free", "obstacle"}) {
+    const double f1 = level.at("synthesized").at(cls).at("f1").get<double>();
+    EXPECT_GE(f1, 0.0);
+    EXPECT_LE(f1, 1.0);
+  }
+  // Observed cells are overlaid, so the synthesised map decides at least the observed share.
+  EXPECT_GE(level.at("synthesized").at("decided").get<double>(), level.at("observed").get<double>() - 1e-12);
+
+  r = run_surveyor(dir, "tune-predictor --maps " + set + " --checkpoint " + run + "/predictor.safetensors --levels 0.3 --out " +
+                            dir.file("tuned.safetensors").string() + " --target-precision 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + dir.file("tuned.safetensors").string() +
+                            " --levels 0.3 --delta-free 0 --delta-obstacle 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("delta_free 0 delta_obstacle 0"), std::string::npos) << r.output;
+
+  r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + run + " --resume " + run + "/checkpoints/latest.safetensors --total_steps=6");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("trained 6 steps"), std::string::npos) << r.output;
+}
+
+TEST(PredictorCli, BadInputsExitOneNamingTheFileOrField) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 3 --seed 1 --out " + set).exit_code, 0);
+  const std::string missing = dir.file("missing.safetensors").string();
+  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing, "missing.safetensors");
+  const auto corrupt = dir.write("corrupt.safetensors", std::string("\x10\x00\x00\x00\x00\x00\x00\x00{\"a\":", 13));
+  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + corrupt.string(), "corrupt.safetensors");
+  const auto truncated = dir.write("trunc.maps", read_file(set).substr(0, 40));
+  expect_cli_failure(dir, "eval-predictor --maps " + truncated.string() + " --checkpoint " + missing, "trunc.maps");
+  expect_cli_failure(dir, "train-predictor --maps " + truncated.string() + " --out " + dir.file("r").string() + kTiny, "trunc.maps");
+  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing + " --delta-free 1.5", "--delta-free 1.5");
+  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing + " --levels 0.5,x", "--levels");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --loss_cells=walls", "loss_cells");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --target_precision=0", "target_precision");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --channels=4,x", "channels");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --no_such_field=1", "no_such_field");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --resume " + missing, "missing.safetensors");
+}
+
+}  // namespace
+}  // namespace surveyor
