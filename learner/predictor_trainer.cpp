@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/models/model_io.hpp"
 #include "common/nn/losses/bce.hpp"
@@ -37,7 +37,10 @@ std::vector<int> int_list(const std::string& text, const std::string& field) {
 }
 
 models::MapPredictorConfig model_config(const PredictorTrainConfig& c, int canvas) {
-  return {.channels = int_list(c.channels, "channels"), .strides = int_list(c.strides, "strides"), .height = canvas, .width = canvas};
+  return {.channels = int_list(c.channels, "channels"),
+          .strides = int_list(c.strides, "strides"),
+          .height = canvas,
+          .width = canvas};
 }
 
 predict::DatasetConfig dataset_config(const PredictorTrainConfig& c, std::uint64_t stream) {
@@ -69,8 +72,8 @@ LossCells loss_cells(const std::string& s) {
   throw std::invalid_argument(fmt::format("loss_cells = '{}' (unobserved | building | all)", s));
 }
 
-void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std::span<const int> symmetries, int canvas,
-              const PredictorTrainConfig& c, Batch& b) {
+void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std::span<const int> symmetries,
+              int canvas, const PredictorTrainConfig& c, Batch& b) {
   const int n = static_cast<int>(picks.size());
   b.input.resize(n, {canvas, canvas, models::kPredictorInputChannels});
   b.input.set_zero();
@@ -113,8 +116,8 @@ void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std
 }
 
 struct ValidationLoss {
-  double loss = 0.0;             // the training loss on validation samples
-  double bce_unobserved = 0.0;   // plain BCE over their unobserved building cells
+  double loss = 0.0;            // the training loss on validation samples
+  double bce_unobserved = 0.0;  // plain BCE over their unobserved building cells
 };
 
 ValidationLoss validation_loss(models::MapPredictor& model, const predict::Dataset& val, int count, int canvas,
@@ -159,7 +162,8 @@ nlohmann::json state_json(const TrainState& s) {
 
 TrainState state_from(const nn::Metadata& m, const std::filesystem::path& path) {
   const auto it = m.find("predictor.state");
-  if (it == m.end()) throw std::runtime_error(fmt::format("{}: no predictor.state (not a train-predictor checkpoint)", path.string()));
+  if (it == m.end())
+    throw std::runtime_error(fmt::format("{}: no predictor.state (not a train-predictor checkpoint)", path.string()));
   try {
     const auto j = nlohmann::json::parse(it->second);
     TrainState s;
@@ -206,7 +210,8 @@ ConfigTable predictor_train_config_table(PredictorTrainConfig& c) {
   t.add("min_exposure", &c.min_exposure, "dataset: lowest frontier snapshot exposure");
   t.add("max_exposure", &c.max_exposure, "dataset: highest frontier snapshot exposure");
   t.add("random_walk_fraction", &c.random_walk_fraction, "dataset: share of random-walk episodes");
-  t.add("nearest_frontier", &c.nearest_frontier, "dataset: frontier episodes use the nearest-frontier planner (cheaper)");
+  t.add("nearest_frontier", &c.nearest_frontier,
+        "dataset: frontier episodes use the nearest-frontier planner (cheaper)");
   t.add("dataset_threads", &c.dataset_threads, "threads making the dataset and the tuning observations");
   t.add("augment", &c.augment, "random flips and quarter turns of every drawn sample");
   t.add("batch_size", &c.batch_size, "samples per Adam step");
@@ -243,7 +248,8 @@ void validate(const PredictorTrainConfig& c) {
   if (!(c.max_minutes >= 0.0)) fail("max_minutes", c.max_minutes);
   if (!(c.max_grad_norm >= 0.0F)) fail("max_grad_norm", c.max_grad_norm);
   (void)loss_cells(c.loss_cells);
-  if (!(c.observed_weight >= 0.0F) || !(c.obstacle_weight > 0.0F)) fail("observed_weight / obstacle_weight", c.observed_weight);
+  if (!(c.observed_weight >= 0.0F) || !(c.obstacle_weight > 0.0F))
+    fail("observed_weight / obstacle_weight", c.observed_weight);
   if (c.threads < 1 || c.threads > 64) fail("threads", c.threads);
   if (c.dataset_threads < 1 || c.dataset_threads > 64) fail("dataset_threads", c.dataset_threads);
   if (!(c.log_seconds > 0.0)) fail("log_seconds", c.log_seconds);
@@ -265,8 +271,9 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   const auto n_maps = options.maps.size();
   const auto n_val = static_cast<std::size_t>(std::ceil(c.validation_fraction * static_cast<double>(n_maps)));
   if (n_maps < 2 || n_val < 1 || n_val >= n_maps) {
-    throw std::invalid_argument(fmt::format("train-predictor: {} maps cannot be split {} / {} into training and validation", n_maps,
-                                            n_maps - std::min(n_val, n_maps), n_val));
+    throw std::invalid_argument(
+        fmt::format("train-predictor: {} maps cannot be split {} / {} into training and validation", n_maps,
+                    n_maps - std::min(n_val, n_maps), n_val));
   }
   std::vector<Map> train_maps(options.maps.begin(), options.maps.end() - static_cast<std::ptrdiff_t>(n_val));
   std::vector<Map> val_maps(options.maps.end() - static_cast<std::ptrdiff_t>(n_val), options.maps.end());
@@ -285,11 +292,13 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   state.rng = nn::Rng(c.seed ^ 0x5EEDBA7C4ULL).state();
   if (!options.resume_from.empty()) {
     auto loaded = models::load_map_predictor(options.resume_from, c.threads);
-    if (!loaded.optimizer) throw std::runtime_error(fmt::format("{}: no optimiser state to resume from", options.resume_from.string()));
+    if (!loaded.optimizer)
+      throw std::runtime_error(fmt::format("{}: no optimiser state to resume from", options.resume_from.string()));
     state = state_from(loaded.metadata, options.resume_from);
     model = std::move(loaded.model);
     adam = std::move(loaded.optimizer);
-    spdlog::info("resumed {} at step {} ({:.0f}s trained)", options.resume_from.string(), state.step, state.train_seconds);
+    spdlog::info("resumed {} at step {} ({:.0f}s trained)", options.resume_from.string(), state.step,
+                 state.train_seconds);
   } else {
     model = std::make_unique<models::MapPredictor>(mc, c.threads);
     model->initialize(c.seed);
@@ -302,14 +311,18 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   auto t0 = Clock::now();
   const predict::Dataset train = predict::make_dataset(std::move(train_maps), dataset_config(c, 1), c.dataset_threads);
   const predict::Dataset val = predict::make_dataset(val_maps, dataset_config(c, 2), c.dataset_threads);
-  spdlog::info("dataset: {} training observations from {} maps, {} validation observations from {} maps, {:.0f}s; "
-               "{} parameters, input {}x{}", train.samples.size(), train.maps.size(), val.samples.size(), val.maps.size(),
-               seconds_since(t0), model->parameters().flat_size(), canvas, canvas);
+  spdlog::info(
+      "dataset: {} training observations from {} maps, {} validation observations from {} maps, {:.0f}s; "
+      "{} parameters, input {}x{}",
+      train.samples.size(), train.maps.size(), val.samples.size(), val.maps.size(), seconds_since(t0),
+      model->parameters().flat_size(), canvas, canvas);
   if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-predictor: the dataset is empty");
 
   ConfigTable table = predictor_train_config_table(c);
   std::ofstream metrics(options.run_dir / "metrics.jsonl", std::ios::app);
-  if (!metrics) throw std::runtime_error(fmt::format("{}: cannot open for appending", (options.run_dir / "metrics.jsonl").string()));
+  if (!metrics)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open for appending", (options.run_dir / "metrics.jsonl").string()));
   auto save = [&](const std::filesystem::path& path, bool with_optimizer, const nn::Metadata& more) {
     nn::Metadata extra = more;
     extra["predictor.train_config"] = table.to_json().dump();
@@ -349,7 +362,8 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     }
     assemble(train, picks, symmetries, canvas, c, batch);
     const nn::Tensor& logits = model->forward(batch.input);
-    const double loss = nn::bce_with_logits(logits, batch.targets, batch.grad, {.weights = batch.weights, .mask = batch.mask});
+    const double loss =
+        nn::bce_with_logits(logits, batch.targets, batch.grad, {.weights = batch.weights, .mask = batch.mask});
     model->parameters().zero_grads();
     model->backward(batch.grad);
     if (c.max_grad_norm > 0.0F) nn::clip_grad_norm(model->parameters().grads(), c.max_grad_norm);
@@ -358,14 +372,15 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     loss_sum += loss;
     ++loss_count;
     state.train_seconds += seconds_since(step_start);
-    const double sps =
-        static_cast<double>((state.step - steps_before) * c.batch_size) / std::max(state.train_seconds - seconds_before, 1e-9);
+    const double sps = static_cast<double>((state.step - steps_before) * c.batch_size) /
+                       std::max(state.train_seconds - seconds_before, 1e-9);
     if (state.step % c.eval_every == 0 || state.step == c.total_steps) {
       const ValidationLoss v = validation_loss(*model, val, c.validation_samples, canvas, c, val_batch);
       last_val = v.bce_unobserved;
       metrics << nlohmann::json{{"step", state.step},
                                 {"samples", state.step * c.batch_size},
-                                {"epoch", static_cast<double>(state.step * c.batch_size) / static_cast<double>(train.samples.size())},
+                                {"epoch", static_cast<double>(state.step * c.batch_size) /
+                                              static_cast<double>(train.samples.size())},
                                 {"train_seconds", state.train_seconds},
                                 {"charts/learning_rate", lr},
                                 {"charts/samples_per_s", sps},
@@ -380,8 +395,9 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     }
     if (seconds_since(last_log) >= c.log_seconds) {
       const double remaining = (1.0 - progress()) * state.train_seconds / std::max(progress(), 1e-9);
-      spdlog::info("step {}/{} ({:.1f}%) | {:.0f} samples/s | loss {:.4f} | val BCE unobserved {:.4f} | lr {:.2e} | ETA {:.0f}s", state.step,
-                   c.total_steps, 100.0 * progress(), sps, loss, last_val, lr, remaining);
+      spdlog::info(
+          "step {}/{} ({:.1f}%) | {:.0f} samples/s | loss {:.4f} | val BCE unobserved {:.4f} | lr {:.2e} | ETA {:.0f}s",
+          state.step, c.total_steps, 100.0 * progress(), sps, loss, last_val, lr, remaining);
       last_log = Clock::now();
     }
     if (seconds_since(last_checkpoint) >= c.checkpoint_seconds) {
@@ -392,36 +408,51 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   }
   state.rng = rng.state();
   save(latest, true, {});
-  spdlog::info("trained {} steps in {:.0f}s; tuning the thresholds on validation maps", state.step, state.train_seconds);
+  spdlog::info("trained {} steps in {:.0f}s; tuning the thresholds on validation maps", state.step,
+               state.train_seconds);
 
   // δ tuning on frontier observations of the validation maps.
-  std::vector<Map> tune_maps(val_maps.begin(), val_maps.begin() + static_cast<std::ptrdiff_t>(
-                                                                      c.tune_maps == 0 ? val_maps.size()
-                                                                                       : std::min(val_maps.size(), static_cast<std::size_t>(c.tune_maps))));
+  std::vector<Map> tune_maps(
+      val_maps.begin(),
+      val_maps.begin() +
+          static_cast<std::ptrdiff_t>(
+              c.tune_maps == 0 ? val_maps.size() : std::min(val_maps.size(), static_cast<std::size_t>(c.tune_maps))));
   const auto levels = parse_list(c.tune_levels, "tune_levels");
   const auto by_level = predict::level_samples(tune_maps, levels, sim::EnvConfig{}, c.dataset_threads);
   std::vector<predict::Sample> samples;
   for (const auto& l : by_level) samples.insert(samples.end(), l.samples.begin(), l.samples.end());
   const auto probabilities = predict::predict_samples(*model, tune_maps, samples);
-  const predict::TuneResult tuned = predict::tune_thresholds(tune_maps, samples, probabilities, {.target_precision = c.target_precision});
-  nlohmann::json tuning{{"criterion", fmt::format("per class, the smallest delta on the grid whose decisions on unobserved building cells "
-                                                  "have precision >= {}", c.target_precision)},
-                        {"met", tuned.met}, {"maps", tune_maps.size()}, {"levels", levels}, {"table", tuned.table}};
+  const predict::TuneResult tuned =
+      predict::tune_thresholds(tune_maps, samples, probabilities, {.target_precision = c.target_precision});
+  nlohmann::json tuning{
+      {"criterion",
+       fmt::format("per class, the smallest delta on the grid whose decisions on unobserved building cells "
+                   "have precision >= {}",
+                   c.target_precision)},
+      {"met", tuned.met},
+      {"maps", tune_maps.size()},
+      {"levels", levels},
+      {"table", tuned.table}};
   std::size_t first = 0;
   for (const auto& l : by_level) {
     const std::vector<predict::Sample> part(samples.begin() + static_cast<std::ptrdiff_t>(first),
                                             samples.begin() + static_cast<std::ptrdiff_t>(first + l.samples.size()));
-    const std::vector<std::vector<float>> p(probabilities.begin() + static_cast<std::ptrdiff_t>(first),
-                                            probabilities.begin() + static_cast<std::ptrdiff_t>(first + l.samples.size()));
+    const std::vector<std::vector<float>> p(
+        probabilities.begin() + static_cast<std::ptrdiff_t>(first),
+        probabilities.begin() + static_cast<std::ptrdiff_t>(first + l.samples.size()));
     first += l.samples.size();
     const auto counts = predict::count_predictions(tune_maps, part, p, tuned.thresholds);
     const auto s = predict::score(counts.synthesized);
-    tuning["validation"].push_back({{"level", l.level}, {"maps", counts.maps}, {"synthesized", predict::to_json(s)},
+    tuning["validation"].push_back({{"level", l.level},
+                                    {"maps", counts.maps},
+                                    {"synthesized", predict::to_json(s)},
                                     {"unobserved", predict::to_json(predict::score(counts.unobserved))}});
-    spdlog::info("validation at {:.0f}% exposure ({} maps): F1 free {:.4f} obstacle {:.4f}, decided {:.1f}%, accuracy {:.4f}", 100.0 * l.level,
-                 counts.maps, s.free.f1, s.obstacle.f1, 100.0 * s.decided, s.accuracy);
+    spdlog::info(
+        "validation at {:.0f}% exposure ({} maps): F1 free {:.4f} obstacle {:.4f}, decided {:.1f}%, accuracy {:.4f}",
+        100.0 * l.level, counts.maps, s.free.f1, s.obstacle.f1, 100.0 * s.decided, s.accuracy);
   }
-  spdlog::info("tuned delta_free = {}, delta_obstacle = {}{}", tuned.thresholds.delta_free, tuned.thresholds.delta_obstacle,
+  spdlog::info("tuned delta_free = {}, delta_obstacle = {}{}", tuned.thresholds.delta_free,
+               tuned.thresholds.delta_obstacle,
                tuned.met ? "" : " (the target precision was not reached on the grid: the most precise deltas)");
   metrics << nlohmann::json{{"step", state.step}, {"tuning", tuning}}.dump() << '\n' << std::flush;
   nn::Metadata extra{{"predictor.tuning", tuning.dump()}};

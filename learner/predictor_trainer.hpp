@@ -25,34 +25,34 @@ namespace surveyor::learner {
 struct PredictorTrainConfig {
   std::string channels = "16,32,32,64,64,64,64,96,96,96,96";  // encoder widths c_1..c_L (the paper's 11 layers)
   std::string strides = "1,2,1,2,1,2,1,2,1,2,1";              // encoder strides s_1..s_L
-  double validation_fraction = 0.1;   // share of the maps (the last ones) kept for validation and tuning
-  std::uint64_t seed = 1;             // weights, dataset, batch order
-  int episodes_per_map = 1;           // dataset: explorer episodes per map
-  int snapshots_per_episode = 6;      // dataset: observations kept per episode
-  double min_exposure = 0.05;         // dataset: frontier snapshot levels in [min_exposure, max_exposure]
+  double validation_fraction = 0.1;  // share of the maps (the last ones) kept for validation and tuning
+  std::uint64_t seed = 1;            // weights, dataset, batch order
+  int episodes_per_map = 1;          // dataset: explorer episodes per map
+  int snapshots_per_episode = 6;     // dataset: observations kept per episode
+  double min_exposure = 0.05;        // dataset: frontier snapshot levels in [min_exposure, max_exposure]
   double max_exposure = 0.95;
-  double random_walk_fraction = 0.3;  // dataset: share of random-walk episodes
-  bool nearest_frontier = false;      // dataset: frontier episodes use the nearest-frontier planner (cheaper)
-  int dataset_threads = 1;            // threads making the dataset and the tuning observations
-  bool augment = true;                // random flips and quarter turns per drawn sample
-  int batch_size = 32;                // samples per Adam step
-  float learning_rate = 1e-3F;        // Adam step size at the start
-  float final_lr_fraction = 0.1F;     // decays linearly to learning_rate * this at the end
-  std::int64_t total_steps = 4000;    // Adam steps
-  double max_minutes = 0.0;           // also stop after this much training time (0 = no limit); lr decays on
-                                      // whichever of steps or time is further along
-  float max_grad_norm = 1.0F;         // global gradient-norm clip (0 = off)
-  std::string loss_cells = "unobserved";  // unobserved | building | all: cells the loss covers
-  float observed_weight = 0.1F;       // weight of observed building cells (loss_cells = building | all)
-  float obstacle_weight = 1.0F;       // weight of obstacle cells
-  int threads = 1;                    // network threads (1..2 on this machine)
-  double log_seconds = 5.0;           // progress line interval
-  int eval_every = 250;               // steps between validation losses / metrics records
-  int validation_samples = 256;       // validation observations the loss is measured on
-  double checkpoint_seconds = 300.0;  // interval of RUN_DIR/checkpoints/latest.safetensors
-  double target_precision = 0.95;     // δ tuner: required precision of each class on unobserved cells
+  double random_walk_fraction = 0.3;          // dataset: share of random-walk episodes
+  bool nearest_frontier = false;              // dataset: frontier episodes use the nearest-frontier planner (cheaper)
+  int dataset_threads = 1;                    // threads making the dataset and the tuning observations
+  bool augment = true;                        // random flips and quarter turns per drawn sample
+  int batch_size = 32;                        // samples per Adam step
+  float learning_rate = 1e-3F;                // Adam step size at the start
+  float final_lr_fraction = 0.1F;             // decays linearly to learning_rate * this at the end
+  std::int64_t total_steps = 4000;            // Adam steps
+  double max_minutes = 0.0;                   // also stop after this much training time (0 = no limit); lr decays on
+                                              // whichever of steps or time is further along
+  float max_grad_norm = 1.0F;                 // global gradient-norm clip (0 = off)
+  std::string loss_cells = "unobserved";      // unobserved | building | all: cells the loss covers
+  float observed_weight = 0.1F;               // weight of observed building cells (loss_cells = building | all)
+  float obstacle_weight = 1.0F;               // weight of obstacle cells
+  int threads = 1;                            // network threads (1..2 on this machine)
+  double log_seconds = 5.0;                   // progress line interval
+  int eval_every = 250;                       // steps between validation losses / metrics records
+  int validation_samples = 256;               // validation observations the loss is measured on
+  double checkpoint_seconds = 300.0;          // interval of RUN_DIR/checkpoints/latest.safetensors
+  double target_precision = 0.95;             // δ tuner: required precision of each class on unobserved cells
   std::string tune_levels = "0.25,0.5,0.75";  // δ tuner: exposure levels of the frontier observations
-  int tune_maps = 100;                // δ tuner: validation maps used (0 = all)
+  int tune_maps = 100;                        // δ tuner: validation maps used (0 = all)
 };
 
 [[nodiscard]] ConfigTable predictor_train_config_table(PredictorTrainConfig& config);

@@ -8,8 +8,8 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/maps/map_set.hpp"
 #include "common/models/model_io.hpp"
@@ -29,8 +29,8 @@ maps::MapSet read_maps(const std::string& path) {
 }
 
 std::string maps_label(const std::string& path, const maps::MapSet& set) {
-  return fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(path).filename().string(), set.kind, set.seed,
-                     set.maps.size());
+  return fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(path).filename().string(), set.kind,
+                     set.seed, set.maps.size());
 }
 
 struct TrainOptions {
@@ -57,7 +57,8 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   }
   if (!o.config_file.empty()) table.load_file(o.config_file);
   for (const std::string& extra : cmd.remaining()) {
-    if (extra.rfind("--", 0) != 0) throw std::invalid_argument(fmt::format("train-predictor: unexpected argument '{}'", extra));
+    if (extra.rfind("--", 0) != 0)
+      throw std::invalid_argument(fmt::format("train-predictor: unexpected argument '{}'", extra));
     table.set_assignment(std::string_view(extra).substr(2));
   }
   learner::validate(config);
@@ -70,8 +71,8 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   options.run_dir = o.out;
   options.resume_from = o.resume;
   const auto r = learner::train_predictor(options);
-  fmt::print("trained {} steps in {:.0f}s; delta_free {} delta_obstacle {}; {}\n", r.steps, r.train_seconds, r.delta_free,
-             r.delta_obstacle, r.predictor.string());
+  fmt::print("trained {} steps in {:.0f}s; delta_free {} delta_obstacle {}; {}\n", r.steps, r.train_seconds,
+             r.delta_free, r.delta_obstacle, r.predictor.string());
   return 0;
 }
 
@@ -105,15 +106,16 @@ void check_delta_option(double value, const char* name) {
 }
 
 std::string row(const char* label, const predict::Scores& s) {
-  return fmt::format("{:<11} {:>7.1f}% {:>8.4f} | {:.4f} {:.4f} {:.4f} | {:.4f} {:.4f} {:.4f} | {:.4f}", label, 100.0 * s.decided,
-                     s.accuracy, s.free.precision, s.free.recall, s.free.f1, s.obstacle.precision, s.obstacle.recall,
-                     s.obstacle.f1, s.min_f1());
+  return fmt::format("{:<11} {:>7.1f}% {:>8.4f} | {:.4f} {:.4f} {:.4f} | {:.4f} {:.4f} {:.4f} | {:.4f}", label,
+                     100.0 * s.decided, s.accuracy, s.free.precision, s.free.recall, s.free.f1, s.obstacle.precision,
+                     s.obstacle.recall, s.obstacle.f1, s.min_f1());
 }
 
 int run_eval(const EvalOptions& o) {
   check_delta_option(o.delta_free, "--delta-free");
   check_delta_option(o.delta_obstacle, "--delta-obstacle");
-  if (o.threads < 1 || o.threads > 64) throw std::invalid_argument(fmt::format("--threads {} is not in 1..64", o.threads));
+  if (o.threads < 1 || o.threads > 64)
+    throw std::invalid_argument(fmt::format("--threads {} is not in 1..64", o.threads));
   const auto levels = learner::parse_list(o.levels, "--levels");
   for (double l : levels) {
     if (!(l > 0.0 && l <= 1.0)) throw std::invalid_argument(fmt::format("--levels: {} is not in (0, 1]", l));
@@ -122,13 +124,14 @@ int run_eval(const EvalOptions& o) {
   predict::Predictor predictor = load_predictor(o.checkpoint, o.delta_free, o.delta_obstacle, o.threads);
   const auto metadata = nn::read_checkpoint_metadata(o.checkpoint);
   if (const auto it = metadata.find("predictor.maps");
-      it != metadata.end() && it->second.find(fmt::format("(kind {}, seed {},", set.kind, set.seed)) != std::string::npos) {
+      it != metadata.end() &&
+      it->second.find(fmt::format("(kind {}, seed {},", set.kind, set.seed)) != std::string::npos) {
     spdlog::warn("{}: the predictor was trained on this map set ({})", o.maps, it->second);
   }
   const predict::Thresholds t = predictor.thresholds();
   const auto by_level = predict::level_samples(set.maps, levels, sim::EnvConfig{}, o.threads);
-  fmt::print("{}: {} maps, delta_free {} delta_obstacle {} (free if p <= {:.4f}, obstacle if p >= {:.4f})\n", o.maps, set.maps.size(),
-             t.delta_free, t.delta_obstacle, t.free_at_most(), t.obstacle_at_least());
+  fmt::print("{}: {} maps, delta_free {} delta_obstacle {} (free if p <= {:.4f}, obstacle if p >= {:.4f})\n", o.maps,
+             set.maps.size(), t.delta_free, t.delta_obstacle, t.free_at_most(), t.obstacle_at_least());
   nlohmann::json out{{"maps", maps_label(o.maps, set)},
                      {"checkpoint", o.checkpoint},
                      {"delta_free", t.delta_free},
@@ -139,9 +142,10 @@ int run_eval(const EvalOptions& o) {
     const auto counts = predict::count_predictions(set.maps, l.samples, p, t);
     const auto syn = predict::score(counts.synthesized);
     const auto unobs = predict::score(counts.unobserved);
-    fmt::print("\nexposure {:.0f}% ({} maps reached it; observed {:.1f}% of the building)\n", 100.0 * l.level, counts.maps,
-               100.0 * counts.observed_fraction());
-    fmt::print("{:<11} {:>8} {:>8} | {:^20} | {:^20} | {}\n", "cells", "decided", "accuracy", "free P R F1", "obstacle P R F1", "min F1");
+    fmt::print("\nexposure {:.0f}% ({} maps reached it; observed {:.1f}% of the building)\n", 100.0 * l.level,
+               counts.maps, 100.0 * counts.observed_fraction());
+    fmt::print("{:<11} {:>8} {:>8} | {:^20} | {:^20} | {}\n", "cells", "decided", "accuracy", "free P R F1",
+               "obstacle P R F1", "min F1");
     fmt::print("{}\n{}\n", row("synthesized", syn), row("unobserved", unobs));
     out["levels"].push_back({{"level", l.level},
                              {"maps", counts.maps},
@@ -175,12 +179,17 @@ int run_tune(const TuneOptions& o) {
   const auto tuned = predict::tune_thresholds(set.maps, samples, p, {.target_precision = o.target_precision});
   nn::Metadata metadata = loaded.metadata;
   predict::write_thresholds(tuned.thresholds, metadata);
-  metadata["predictor.tuning"] = nlohmann::json{{"criterion", fmt::format("per class, the smallest delta on the grid whose decisions on "
-                                                                          "unobserved building cells have precision >= {}", o.target_precision)},
-                                                {"met", tuned.met}, {"maps", maps_label(o.maps, set)}, {"levels", levels},
-                                                {"table", tuned.table}}.dump();
+  metadata["predictor.tuning"] = nlohmann::json{
+      {"criterion", fmt::format("per class, the smallest delta on the grid whose decisions on "
+                                "unobserved building cells have precision >= {}",
+                                o.target_precision)},
+      {"met", tuned.met},
+      {"maps", maps_label(o.maps, set)},
+      {"levels", levels},
+      {"table", tuned.table}}.dump();
   models::save_model(o.out, *loaded.model, nullptr, metadata);
-  fmt::print("delta_free {} delta_obstacle {}{}; wrote {} (weights only)\n", tuned.thresholds.delta_free, tuned.thresholds.delta_obstacle,
+  fmt::print("delta_free {} delta_obstacle {}{}; wrote {} (weights only)\n", tuned.thresholds.delta_free,
+             tuned.thresholds.delta_obstacle,
              tuned.met ? "" : " (target precision not reached: the most precise deltas)", o.out);
   return 0;
 }
@@ -203,19 +212,22 @@ void add_predictor_commands(CLI::App& app, CommandTable& table) {
   eval->add_option("--maps", e->maps, "map-set file (held-out maps)");
   eval->add_option("--checkpoint", e->checkpoint, "map predictor checkpoint (with tuned deltas)");
   eval->add_option("--json", e->json, "write the results as JSON");
-  eval->add_option("--levels", e->levels, "exposure levels of the frontier planner's observations")->capture_default_str();
+  eval->add_option("--levels", e->levels, "exposure levels of the frontier planner's observations")
+      ->capture_default_str();
   eval->add_option("--delta-free", e->delta_free, "override the checkpoint's delta_free");
   eval->add_option("--delta-obstacle", e->delta_obstacle, "override the checkpoint's delta_obstacle");
   eval->add_option("--threads", e->threads, "threads")->capture_default_str();
   table.add(eval, [e] { return run_eval(*e); });
 
   auto u = std::make_shared<TuneOptions>();
-  CLI::App* tune = app.add_subcommand("tune-predictor", "tune a predictor's deltas on a map set and write a copy with them");
+  CLI::App* tune =
+      app.add_subcommand("tune-predictor", "tune a predictor's deltas on a map set and write a copy with them");
   tune->add_option("--maps", u->maps, "tuning map-set file (never the evaluation maps)");
   tune->add_option("--checkpoint", u->checkpoint, "map predictor checkpoint");
   tune->add_option("--out", u->out, "the tuned copy (weights and deltas, no optimiser state)");
   tune->add_option("--levels", u->levels, "exposure levels of the tuning observations")->capture_default_str();
-  tune->add_option("--target-precision", u->target_precision, "required precision of each class on unobserved cells")->capture_default_str();
+  tune->add_option("--target-precision", u->target_precision, "required precision of each class on unobserved cells")
+      ->capture_default_str();
   tune->add_option("--threads", u->threads, "threads")->capture_default_str();
   table.add(tune, [u] { return run_tune(*u); });
 }

@@ -58,7 +58,8 @@ int random_walk_action(const sim::MappingEnv& env, int previous, double persiste
     if (move_allowed(blocked.data(), k.width(), k.height(), env.agent(), a)) allowed[count++] = a;
   }
   const double keep = rng.uniform();
-  if (previous >= 0 && keep < persistence && std::find(allowed, allowed + count, previous) != allowed + count) return previous;
+  if (previous >= 0 && keep < persistence && std::find(allowed, allowed + count, previous) != allowed + count)
+    return previous;
   return count == 0 ? uniform_int(rng, kNumMoves) : allowed[uniform_int(rng, count)];
 }
 
@@ -73,7 +74,8 @@ void run_episode(const Map& map, int map_index, int episode, const DatasetConfig
   const bool walk = rng.uniform() < c.random_walk_fraction;
   std::vector<double> marks(static_cast<std::size_t>(c.snapshots_per_episode));
   for (double& m : marks) {
-    m = walk ? 1.0 + std::floor(rng.uniform() * c.max_steps) : c.min_exposure + rng.uniform() * (c.max_exposure - c.min_exposure);
+    m = walk ? 1.0 + std::floor(rng.uniform() * c.max_steps)
+             : c.min_exposure + rng.uniform() * (c.max_exposure - c.min_exposure);
   }
   std::sort(marks.begin(), marks.end());
   std::size_t next = 0;
@@ -122,7 +124,8 @@ void validate(const DatasetConfig& c) {
   if (c.snapshots_per_episode < 1) fail("snapshots_per_episode", c.snapshots_per_episode);
   if (!(c.min_exposure >= 0.0 && c.min_exposure <= 1.0)) fail("min_exposure", c.min_exposure);
   if (!(c.max_exposure >= c.min_exposure && c.max_exposure <= 1.0)) fail("max_exposure", c.max_exposure);
-  if (!(c.random_walk_fraction >= 0.0 && c.random_walk_fraction <= 1.0)) fail("random_walk_fraction", c.random_walk_fraction);
+  if (!(c.random_walk_fraction >= 0.0 && c.random_walk_fraction <= 1.0))
+    fail("random_walk_fraction", c.random_walk_fraction);
   if (!(c.walk_persistence >= 0.0 && c.walk_persistence <= 1.0)) fail("walk_persistence", c.walk_persistence);
   if (c.max_steps < 1) fail("max_steps", c.max_steps);
 }
@@ -135,7 +138,8 @@ Dataset make_dataset(std::vector<Map> maps, const DatasetConfig& config, int thr
   std::vector<std::vector<Sample>> per_map(d.maps.size());
   auto work = [&](std::size_t first) {
     for (std::size_t m = first; m < d.maps.size(); m += static_cast<std::size_t>(threads)) {
-      for (int e = 0; e < config.episodes_per_map; ++e) run_episode(d.maps[m], static_cast<int>(m), e, config, per_map[m]);
+      for (int e = 0; e < config.episodes_per_map; ++e)
+        run_episode(d.maps[m], static_cast<int>(m), e, config, per_map[m]);
     }
   };
   std::vector<std::thread> pool;
@@ -179,8 +183,8 @@ std::pair<int, int> symmetric_size(int width, int height, int s) {
 void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out) {
   if (s < 0 || s >= kSymmetries || in.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) ||
       out.size() != in.size()) {
-    throw std::invalid_argument(fmt::format("apply_symmetry: symmetry {} of {}x{} with {} cells in, {} out", s, width, height,
-                                            in.size(), out.size()));
+    throw std::invalid_argument(fmt::format("apply_symmetry: symmetry {} of {}x{} with {} cells in, {} out", s, width,
+                                            height, in.size(), out.size()));
   }
   const int turns = s & 3;
   const bool flip = (s & 4) != 0;

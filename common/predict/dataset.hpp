@@ -23,24 +23,24 @@ namespace surveyor::predict {
 enum class Explorer : std::uint8_t { kFrontier = 0, kRandomWalk = 1 };
 
 struct Sample {
-  int map = 0;                         // index into the dataset's maps
-  float exposure = 0.0F;               // exposure E of the observation
+  int map = 0;            // index into the dataset's maps
+  float exposure = 0.0F;  // exposure E of the observation
   Explorer explorer = Explorer::kFrontier;
   std::vector<std::uint8_t> observed;  // [height * width] knowledge-map codes (free 0, unknown 15, obstacle 30)
 };
 
 struct DatasetConfig {
-  std::uint64_t seed = 1;            // the only source of randomness
-  int episodes_per_map = 1;          // explorer episodes per map
-  int snapshots_per_episode = 6;     // observations kept per episode
-  double min_exposure = 0.05;        // frontier snapshot levels are drawn in [min_exposure, max_exposure]
+  std::uint64_t seed = 1;         // the only source of randomness
+  int episodes_per_map = 1;       // explorer episodes per map
+  int snapshots_per_episode = 6;  // observations kept per episode
+  double min_exposure = 0.05;     // frontier snapshot levels are drawn in [min_exposure, max_exposure]
   double max_exposure = 0.95;
   double random_walk_fraction = 0.3;  // share of the episodes driven by the random walk
-  double walk_persistence = 0.8;     // probability that the random walk repeats its last move when allowed
-  int max_steps = 400;               // episode length limit (the random walk's snapshot steps are in 1..max_steps)
-  bool random_start = true;          // start at a uniformly drawn free cell instead of the map's start
-  bool nearest_frontier = false;     // frontier episodes use the nearest-frontier planner (about 10x cheaper per
-                                     // step than the cost-utility planner, which is the default)
+  double walk_persistence = 0.8;      // probability that the random walk repeats its last move when allowed
+  int max_steps = 400;                // episode length limit (the random walk's snapshot steps are in 1..max_steps)
+  bool random_start = true;           // start at a uniformly drawn free cell instead of the map's start
+  bool nearest_frontier = false;      // frontier episodes use the nearest-frontier planner (about 10x cheaper per
+                                      // step than the cost-utility planner, which is the default)
 };
 
 // Throws std::invalid_argument naming the field that is out of range.

@@ -49,7 +49,8 @@ std::vector<std::vector<float>> predict_samples(models::MapPredictor& model, con
     model.predict(cells, static_cast<int>(j - i), first.height, first.width, p);
     const auto n = static_cast<std::size_t>(first.cell_count());
     for (std::size_t k = i; k < j; ++k) {
-      out[k].assign(p.begin() + static_cast<std::ptrdiff_t>((k - i) * n), p.begin() + static_cast<std::ptrdiff_t>((k - i + 1) * n));
+      out[k].assign(p.begin() + static_cast<std::ptrdiff_t>((k - i) * n),
+                    p.begin() + static_cast<std::ptrdiff_t>((k - i + 1) * n));
     }
     i = j;
   }
@@ -71,7 +72,8 @@ TuneResult tune_thresholds(const std::vector<Map>& maps, const std::vector<Sampl
   if (config.grid.empty()) throw std::invalid_argument("tune_thresholds: empty δ grid");
   for (double d : config.grid) validate(Thresholds{d, d}, "tune_thresholds grid");
   if (!(config.target_precision > 0.0 && config.target_precision <= 1.0)) {
-    throw std::invalid_argument(fmt::format("tune_thresholds: target_precision = {} is not in (0, 1]", config.target_precision));
+    throw std::invalid_argument(
+        fmt::format("tune_thresholds: target_precision = {} is not in (0, 1]", config.target_precision));
   }
   // For every δ and class: decided unobserved building cells, and how many of them are right.
   const std::size_t g = config.grid.size();
@@ -107,7 +109,8 @@ TuneResult tune_thresholds(const std::vector<Map>& maps, const std::vector<Sampl
     int best = -1;
     double best_precision = -1.0;
     for (std::size_t k = 0; k < g; ++k) {
-      const double precision = decided[u][k] == 0 ? 0.0 : static_cast<double>(right[u][k]) / static_cast<double>(decided[u][k]);
+      const double precision =
+          decided[u][k] == 0 ? 0.0 : static_cast<double>(right[u][k]) / static_cast<double>(decided[u][k]);
       rows.push_back({{"delta", config.grid[k]}, {"decided_unobserved", decided[u][k]}, {"precision", precision}});
       if (decided[u][k] > 0 && precision >= config.target_precision && pick < 0) pick = static_cast<int>(k);
       if (decided[u][k] > 0 && precision > best_precision) {

@@ -38,11 +38,13 @@ struct LevelSamples {
 
 // The synthesised maps' counts for one set of thresholds.
 [[nodiscard]] PredictionCounts count_predictions(const std::vector<Map>& maps, const std::vector<Sample>& samples,
-                                                 const std::vector<std::vector<float>>& probabilities, const Thresholds& t);
+                                                 const std::vector<std::vector<float>>& probabilities,
+                                                 const Thresholds& t);
 
 struct TuneConfig {
   double target_precision = 0.95;  // required precision of each class's decisions on unobserved cells
-  std::vector<double> grid{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.93, 0.95, 0.97, 0.98, 0.99, 0.995, 0.999};
+  std::vector<double> grid{0.0,  0.1, 0.2,  0.3,  0.4,  0.5,  0.6,  0.7,   0.8,
+                           0.85, 0.9, 0.93, 0.95, 0.97, 0.98, 0.99, 0.995, 0.999};
 };
 
 struct TuneResult {
@@ -53,6 +55,7 @@ struct TuneResult {
 
 // Throws std::invalid_argument when the grid is empty, holds a δ outside [0, 1] or the target is not in (0, 1].
 [[nodiscard]] TuneResult tune_thresholds(const std::vector<Map>& maps, const std::vector<Sample>& samples,
-                                         const std::vector<std::vector<float>>& probabilities, const TuneConfig& config);
+                                         const std::vector<std::vector<float>>& probabilities,
+                                         const TuneConfig& config);
 
 }  // namespace surveyor::predict

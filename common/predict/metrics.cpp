@@ -48,16 +48,20 @@ Scores score(const Confusion& c) {
 }
 
 nlohmann::json to_json(const Scores& s) {
-  auto cls = [](const ClassScores& c) { return nlohmann::json{{"precision", c.precision}, {"recall", c.recall}, {"f1", c.f1}}; };
-  return {{"free", cls(s.free)}, {"obstacle", cls(s.obstacle)}, {"min_f1", s.min_f1()},
-          {"decided", s.decided}, {"accuracy", s.accuracy}, {"cells", s.cells}};
+  auto cls = [](const ClassScores& c) {
+    return nlohmann::json{{"precision", c.precision}, {"recall", c.recall}, {"f1", c.f1}};
+  };
+  return {{"free", cls(s.free)},  {"obstacle", cls(s.obstacle)}, {"min_f1", s.min_f1()},
+          {"decided", s.decided}, {"accuracy", s.accuracy},      {"cells", s.cells}};
 }
 
-void PredictionCounts::add(const Map& truth, std::span<const std::uint8_t> observed, std::span<const std::uint8_t> map) {
+void PredictionCounts::add(const Map& truth, std::span<const std::uint8_t> observed,
+                           std::span<const std::uint8_t> map) {
   const auto n = static_cast<std::size_t>(truth.cell_count());
   if (observed.size() != n || map.size() != n) {
-    throw std::invalid_argument(fmt::format("PredictionCounts::add: map {} has {} cells, observation {}, synthesised map {}",
-                                            truth.name, n, observed.size(), map.size()));
+    throw std::invalid_argument(
+        fmt::format("PredictionCounts::add: map {} has {} cells, observation {}, synthesised map {}", truth.name, n,
+                    observed.size(), map.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (truth.building[i] == 0) continue;

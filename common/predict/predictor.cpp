@@ -17,9 +17,10 @@ Predictor::Predictor(std::unique_ptr<models::MapPredictor> model, const Threshol
 Predictor Predictor::load(const std::filesystem::path& path, int threads) {
   auto loaded = models::load_map_predictor(path, threads);
   if (!has_thresholds(loaded.metadata)) {
-    throw std::runtime_error(fmt::format("checkpoint {}: no predictor.delta_free / predictor.delta_obstacle in the metadata "
-                                         "(not tuned: run surveyor tune-predictor, or pass --delta-free and --delta-obstacle)",
-                                         path.string()));
+    throw std::runtime_error(
+        fmt::format("checkpoint {}: no predictor.delta_free / predictor.delta_obstacle in the metadata "
+                    "(not tuned: run surveyor tune-predictor, or pass --delta-free and --delta-obstacle)",
+                    path.string()));
   }
   const Thresholds t = read_thresholds(loaded.metadata, fmt::format("checkpoint {}", path.string()));
   return Predictor(std::move(loaded.model), t);

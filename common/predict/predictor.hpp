@@ -33,7 +33,8 @@ class Predictor {
   [[nodiscard]] std::vector<float> predict(std::span<const std::uint8_t> cells, int width, int height);
   [[nodiscard]] std::vector<float> predict(const sim::KnowledgeMap& knowledge);
   // `batch` maps of the same size in one forward pass: probabilities [batch][height * width].
-  void predict_batch(std::span<const std::uint8_t> cells, int batch, int width, int height, std::vector<float>& probabilities);
+  void predict_batch(std::span<const std::uint8_t> cells, int batch, int width, int height,
+                     std::vector<float>& probabilities);
 
   // The paper's synthesised map: f_threshold(prediction) with the observed cells overlaid.
   [[nodiscard]] std::vector<std::uint8_t> synthesize(std::span<const std::uint8_t> cells, int width, int height);

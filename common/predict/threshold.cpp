@@ -36,7 +36,8 @@ std::uint8_t threshold_cell(float p, const Thresholds& t) {
 
 void threshold(std::span<const float> probabilities, const Thresholds& t, std::span<std::uint8_t> out) {
   if (out.size() != probabilities.size()) {
-    throw std::invalid_argument(fmt::format("threshold: {} probabilities, {} output cells", probabilities.size(), out.size()));
+    throw std::invalid_argument(
+        fmt::format("threshold: {} probabilities, {} output cells", probabilities.size(), out.size()));
   }
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = threshold_cell(probabilities[i], t);
 }

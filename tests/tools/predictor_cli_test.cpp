@@ -37,7 +37,8 @@ TEST(PredictorCli, TrainsTunesEvaluatesAndResumes) {
   ASSERT_TRUE(std::filesystem::exists(dir.file("run/predictor.safetensors")));
 
   const std::string json = dir.file("eval.json").string();
-  r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + run + "/predictor.safetensors --levels 0.2,0.4 --json " + json);
+  r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + run +
+                            "/predictor.safetensors --levels 0.2,0.4 --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("synthesized"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("trained on this map set"), std::string::npos) << r.output;
@@ -54,15 +55,17 @@ TEST(PredictorCli, TrainsTunesEvaluatesAndResumes) {
   // Observed cells are overlaid, so the synthesised map decides at least the observed share.
   EXPECT_GE(level.at("synthesized").at("decided").get<double>(), level.at("observed").get<double>() - 1e-12);
 
-  r = run_surveyor(dir, "tune-predictor --maps " + set + " --checkpoint " + run + "/predictor.safetensors --levels 0.3 --out " +
-                            dir.file("tuned.safetensors").string() + " --target-precision 0.5");
+  r = run_surveyor(dir, "tune-predictor --maps " + set + " --checkpoint " + run +
+                            "/predictor.safetensors --levels 0.3 --out " + dir.file("tuned.safetensors").string() +
+                            " --target-precision 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + dir.file("tuned.safetensors").string() +
                             " --levels 0.3 --delta-free 0 --delta-obstacle 0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("delta_free 0 delta_obstacle 0"), std::string::npos) << r.output;
 
-  r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + run + " --resume " + run + "/checkpoints/latest.safetensors --total_steps=6");
+  r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + run + " --resume " + run +
+                            "/checkpoints/latest.safetensors --total_steps=6");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("resumed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("trained 6 steps"), std::string::npos) << r.output;
@@ -78,14 +81,22 @@ TEST(PredictorCli, BadInputsExitOneNamingTheFileOrField) {
   expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + corrupt.string(), "corrupt.safetensors");
   const auto truncated = dir.write("trunc.maps", read_file(set).substr(0, 40));
   expect_cli_failure(dir, "eval-predictor --maps " + truncated.string() + " --checkpoint " + missing, "trunc.maps");
-  expect_cli_failure(dir, "train-predictor --maps " + truncated.string() + " --out " + dir.file("r").string() + kTiny, "trunc.maps");
-  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing + " --delta-free 1.5", "--delta-free 1.5");
+  expect_cli_failure(dir, "train-predictor --maps " + truncated.string() + " --out " + dir.file("r").string() + kTiny,
+                     "trunc.maps");
+  expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing + " --delta-free 1.5",
+                     "--delta-free 1.5");
   expect_cli_failure(dir, "eval-predictor --maps " + set + " --checkpoint " + missing + " --levels 0.5,x", "--levels");
-  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --loss_cells=walls", "loss_cells");
-  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --target_precision=0", "target_precision");
-  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --channels=4,x", "channels");
-  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --no_such_field=1", "no_such_field");
-  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --resume " + missing, "missing.safetensors");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --loss_cells=walls",
+                     "loss_cells");
+  expect_cli_failure(dir,
+                     "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --target_precision=0",
+                     "target_precision");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --channels=4,x",
+                     "channels");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --no_such_field=1",
+                     "no_such_field");
+  expect_cli_failure(dir, "train-predictor --maps " + set + " --out " + dir.file("r").string() + " --resume " + missing,
+                     "missing.safetensors");
 }
 
 }  // namespace

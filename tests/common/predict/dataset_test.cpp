@@ -20,7 +20,12 @@ std::vector<Map> d1_maps(int n) {
 }
 
 DatasetConfig small_config(std::uint64_t seed) {
-  return {.seed = seed, .snapshots_per_episode = 3, .min_exposure = 0.1, .max_exposure = 0.4, .random_walk_fraction = 0.5, .max_steps = 60};
+  return {.seed = seed,
+          .snapshots_per_episode = 3,
+          .min_exposure = 0.1,
+          .max_exposure = 0.4,
+          .random_walk_fraction = 0.5,
+          .max_steps = 60};
 }
 
 bool same(const Dataset& a, const Dataset& b) {
@@ -28,7 +33,8 @@ bool same(const Dataset& a, const Dataset& b) {
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const Sample& x = a.samples[i];
     const Sample& y = b.samples[i];
-    if (x.map != y.map || x.exposure != y.exposure || x.explorer != y.explorer || x.observed != y.observed) return false;
+    if (x.map != y.map || x.exposure != y.exposure || x.explorer != y.explorer || x.observed != y.observed)
+      return false;
   }
   return true;
 }

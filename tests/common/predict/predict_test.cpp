@@ -6,11 +6,11 @@
 
 #include "common/models/map_predictor.hpp"
 #include "common/models/model_io.hpp"
-#include "tests/support/temp_dir.hpp"
 #include "common/predict/evaluate.hpp"
 #include "common/predict/metrics.hpp"
 #include "common/predict/predictor.hpp"
 #include "common/predict/threshold.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::predict {
@@ -55,8 +55,9 @@ TEST(Threshold, FollowsThePapersFormulaIncludingTheBoundaries) {
 
 TEST(Threshold, RejectsDeltasOutsideZeroOneNamingTheField) {
   EXPECT_NO_THROW(validate(Thresholds{0.0, 1.0}, "test"));
-  for (const auto& [t, field] : {std::pair{Thresholds{1.5, 0.5}, "delta_free"}, std::pair{Thresholds{0.5, -0.1}, "delta_obstacle"},
-                                 std::pair{Thresholds{std::nan(""), 0.5}, "delta_free"}}) {
+  for (const auto& [t, field] :
+       {std::pair{Thresholds{1.5, 0.5}, "delta_free"}, std::pair{Thresholds{0.5, -0.1}, "delta_obstacle"},
+        std::pair{Thresholds{std::nan(""), 0.5}, "delta_free"}}) {
     try {
       validate(t, "src");
       ADD_FAILURE() << field;
@@ -107,7 +108,7 @@ TEST(Overlay, ObservedCellsWinAndUnknownOnesKeepThePrediction) {
 //   cell 5 p 0.02 -> free (right)     cell 6 p 0.50 -> unknown (truth wall)   cell 7 p 0.98 -> obstacle (right)
 TEST(Metrics, PrecisionRecallF1DecidedAndAccuracyMatchAHandCount) {
   const Map truth = testing::map_from_ascii({"S..#", "..##"});
-  const std::vector<std::uint8_t> observed{kCellFree, kCellUnknown, kCellUnknown, kCellObstacle,
+  const std::vector<std::uint8_t> observed{kCellFree,    kCellUnknown, kCellUnknown, kCellObstacle,
                                            kCellUnknown, kCellUnknown, kCellUnknown, kCellUnknown};
   const std::vector<float> p{0.5F, 0.01F, 0.90F, 0.5F, 0.99F, 0.02F, 0.50F, 0.98F};
   const auto synthesized = synthesize(observed, p, Thresholds{.delta_free = 0.93, .delta_obstacle = 0.95});
@@ -121,16 +122,17 @@ TEST(Metrics, PrecisionRecallF1DecidedAndAccuracyMatchAHandCount) {
   // Synthesised map: truth free {0, 1, 2, 4, 5}: decided free {0, 1, 5}, obstacle {4}, unknown {2};
   //                  truth wall {3, 6, 7}: decided obstacle {3, 7}, unknown {6}.
   const Scores s = score(counts.synthesized);
-  EXPECT_DOUBLE_EQ(s.free.precision, 1.0);      // 3 / 3
-  EXPECT_DOUBLE_EQ(s.free.recall, 0.6);         // 3 / 5
-  EXPECT_DOUBLE_EQ(s.free.f1, 0.75);            // 2 * 1 * 0.6 / 1.6
+  EXPECT_DOUBLE_EQ(s.free.precision, 1.0);  // 3 / 3
+  EXPECT_DOUBLE_EQ(s.free.recall, 0.6);     // 3 / 5
+  EXPECT_DOUBLE_EQ(s.free.f1, 0.75);        // 2 * 1 * 0.6 / 1.6
   EXPECT_DOUBLE_EQ(s.obstacle.precision, 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(s.obstacle.recall, 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(s.obstacle.f1, 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(s.min_f1(), 2.0 / 3.0);
-  EXPECT_DOUBLE_EQ(s.decided, 0.75);            // 6 / 8
-  EXPECT_DOUBLE_EQ(s.accuracy, 5.0 / 6.0);      // 0, 1, 5, 3, 7 right of 6 decided
-  // Unobserved cells {1, 2, 4, 5, 6, 7}: free {1, 5} right, {4} called a wall, {2} undecided; wall {7} right, {6} undecided.
+  EXPECT_DOUBLE_EQ(s.decided, 0.75);        // 6 / 8
+  EXPECT_DOUBLE_EQ(s.accuracy, 5.0 / 6.0);  // 0, 1, 5, 3, 7 right of 6 decided
+  // Unobserved cells {1, 2, 4, 5, 6, 7}: free {1, 5} right, {4} called a wall, {2} undecided; wall {7} right, {6}
+  // undecided.
   const Scores u = score(counts.unobserved);
   EXPECT_DOUBLE_EQ(u.free.precision, 1.0);
   EXPECT_DOUBLE_EQ(u.free.recall, 0.5);
@@ -150,7 +152,8 @@ TEST(Metrics, PrecisionRecallF1DecidedAndAccuracyMatchAHandCount) {
   r.add(ringed, std::vector<std::uint8_t>(6, kCellUnknown), std::vector<std::uint8_t>(6, kCellFree));
   EXPECT_EQ(r.building_cells, 4);
   EXPECT_DOUBLE_EQ(score(r.synthesized).free.precision, 0.75);
-  EXPECT_THROW(r.add(ringed, std::vector<std::uint8_t>(5, kCellUnknown), std::vector<std::uint8_t>(6, kCellFree)), std::invalid_argument);
+  EXPECT_THROW(r.add(ringed, std::vector<std::uint8_t>(5, kCellUnknown), std::vector<std::uint8_t>(6, kCellFree)),
+               std::invalid_argument);
 }
 
 TEST(Metrics, NothingDecidedGivesZeroScoresNotNaN) {
@@ -178,7 +181,8 @@ TEST(TuneThresholds, PicksTheSmallestDeltaPerClassThatReachesTheTargetPrecision)
   t.obstacle[9] = 1;
   p[8] = 0.25F;
   p[9] = 0.99F;
-  const std::vector<Sample> samples{Sample{.map = 0, .exposure = 0.5F, .explorer = Explorer::kFrontier, .observed = observed}};
+  const std::vector<Sample> samples{
+      Sample{.map = 0, .exposure = 0.5F, .explorer = Explorer::kFrontier, .observed = observed}};
   const std::vector<Map> maps{t};
   const TuneResult r = tune_thresholds(maps, samples, {p}, {.target_precision = 0.95, .grid = {0.0, 0.4, 0.9}});
   // delta 0 and 0.4 decide both 0.25 cells as free (8 of 9 right: 0.889); delta 0.9 (p <= 0.05) 7 of 7.
@@ -189,7 +193,8 @@ TEST(TuneThresholds, PicksTheSmallestDeltaPerClassThatReachesTheTargetPrecision)
   const TuneResult strict = tune_thresholds(maps, samples, {p}, {.target_precision = 0.95, .grid = {0.0, 0.4}});
   EXPECT_FALSE(strict.met);  // no delta reaches 0.95 for free: the most precise (the first at 0.889) is taken
   EXPECT_EQ(strict.thresholds.delta_free, 0.0);
-  EXPECT_THROW((void)tune_thresholds(maps, samples, {p}, {.target_precision = 0.95, .grid = {}}), std::invalid_argument);
+  EXPECT_THROW((void)tune_thresholds(maps, samples, {p}, {.target_precision = 0.95, .grid = {}}),
+               std::invalid_argument);
   EXPECT_THROW((void)tune_thresholds(maps, samples, {p}, {.target_precision = 1.5}), std::invalid_argument);
 }
 
