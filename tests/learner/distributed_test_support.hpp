@@ -71,7 +71,9 @@ inline std::string bin(const char* name) { return std::string(SURVEYOR_TEST_BIN_
 // A run's files and processes.
 class TestRun {
  public:
-  TestRun(const TempDir& dir, learner::RunConfig config) : dir_(dir), run_(private_run()), config_(std::move(config)) {
+  // `suffix` tells apart several runs of one test (without it they would share the test's partition).
+  TestRun(const TempDir& dir, learner::RunConfig config, const std::string& suffix = "")
+      : dir_(dir), run_(private_run() + suffix), config_(std::move(config)) {
     config_file_ = dir.file("run.json");
     learner::save_run_config(config_file_, config_);
     maps_ = write_test_maps(dir);

@@ -35,14 +35,18 @@ std::vector<nlohmann::json> json_lines(const std::filesystem::path& path) {
   return out;
 }
 
-// DISABLED (known failing, see the 2026-12-15 closing note on issue 5): the learner finishes its updates but does
-// not exit, and actors keep acting with version-0 weights (policy lag grows by one per update).
-TEST(DistributedTraining, DISABLED_LearnerAndTwoActorsTrainEndToEndAndActorsLeaveAfterIt) {
+TEST(DistributedTraining, LearnerAndTwoActorsTrainEndToEndAndActorsLeaveAfterIt) {
   testing::TempDir dir;
   TestRun run(dir, testing::tiny_run_config(5));
-  auto learner = run.learner();
+  // The actors first (they heartbeat while waiting for weights), so that both are there when training
+  // starts: on an idle host the five updates take well under a second.
+  StatusWatcher watch(run.run());
   auto a0 = run.actor(0);
   auto a1 = run.actor(1);
+  for (const char* id : {"actor-0", "actor-1"}) {
+    ASSERT_TRUE(watch.wait_for_actor([&](const wire::ActorStatus& s) { return s.actor_id == id; }, 30s)) << id;
+  }
+  auto learner = run.learner();
   const auto done = learner->wait_for_exit(90s);
   ASSERT_TRUE(done.has_value()) << learner->log();
   EXPECT_EQ(exit_code(*done), 0) << learner->log();
@@ -64,12 +68,17 @@ TEST(DistributedTraining, DISABLED_LearnerAndTwoActorsTrainEndToEndAndActorsLeav
   const auto dist = json_lines(run.run_dir() / "distributed.jsonl");
   ASSERT_EQ(dist.size(), 5U);
   EXPECT_TRUE(dist.back().contains("policy_lag/histogram"));
+  // The policy lag stays small: actors send at most one batch per weights version and the learner trains on
+  // the freshest chunks (it used to grow by one per update, every chunk collected with version 0).
+  for (const auto& line : dist) EXPECT_LE(line["policy_lag/max"].get<std::uint64_t>(), 2U) << line.dump();
   // The learner is gone: the actors exit by themselves (learner_timeout_seconds 3) with status 0.
   for (auto* a : {a0.get(), a1.get()}) {
     const auto st = a->wait_for_exit(20s);
     ASSERT_TRUE(st.has_value()) << a->log();
     EXPECT_EQ(exit_code(*st), 0) << a->log();
     EXPECT_NE(a->log().find("learner gone"), std::string::npos) << a->log();
+    // ... having switched to weights the learner trained (the last version it loaded is not the initial one).
+    EXPECT_EQ(a->log().find("(last v0)"), std::string::npos) << a->log();
   }
 }
 
@@ -148,25 +157,26 @@ TEST(DistributedTraining, StaleAndMalformedChunksAreCountedAndTheLearnerGoesOn) 
   }
 }
 
-// DISABLED (known failing, see the 2026-12-15 closing note on issue 5): the learner finishes its updates but does
-// not exit, and actors keep acting with version-0 weights (policy lag grows by one per update).
-TEST(DistributedTraining, DISABLED_TwoRunsOnOneMachineDoNotExchangeSamples) {
+TEST(DistributedTraining, TwoRunsOnOneMachineDoNotExchangeSamples) {
   testing::TempDir dir_a;
   testing::TempDir dir_b;
-  TestRun a(dir_a, testing::tiny_run_config(100000));
-  TestRun b(dir_b, testing::tiny_run_config(100000));
+  TestRun a(dir_a, testing::tiny_run_config(100000), "-a");
+  TestRun b(dir_b, testing::tiny_run_config(100000), "-b");
+  ASSERT_NE(a.run(), b.run());
   StatusWatcher watch_a(a.run());
   StatusWatcher watch_b(b.run());
   auto learner_a = a.learner();  // no actors in run A
   auto learner_b = b.learner();
   auto actor_b = b.actor(0);
-  ASSERT_TRUE(watch_b.wait_until([](const wire::LearnerStatus& s) { return s.update >= 3; }, 60s)) << learner_b->log();
+  ASSERT_TRUE(watch_b.wait_until([](const wire::LearnerStatus& s) { return s.update >= 3 && s.actors_alive == 1; }, 60s))
+      << learner_b->log();
   ASSERT_TRUE(watch_a.wait_until([](const wire::LearnerStatus&) { return true; }, 10s)) << learner_a->log();
   EXPECT_EQ(watch_a.latest().chunks_accepted, 0U);
   EXPECT_EQ(watch_a.latest().chunks_rejected, 0U);
   EXPECT_EQ(watch_a.latest().actors_alive, 0U);
   EXPECT_EQ(watch_a.latest().update, 0U);
-  EXPECT_EQ(watch_b.latest().actors_alive, 1U);
+  EXPECT_EQ(watch_a.latest().run, a.run());
+  EXPECT_EQ(watch_b.latest().run, b.run());
 }
 
 TEST(DistributedTraining, ActorExitsWhenItsLearnerIsKilled) {
@@ -202,17 +212,30 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
   ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 1; }, 15s)) << learner->log();
   const std::uint64_t u = watch.latest().update;
   ASSERT_TRUE(watch.wait_until([&](const wire::LearnerStatus& s) { return s.update >= u + 2; }, 60s)) << learner->log();
+  EXPECT_EQ(watch.latest().actors_alive, 1U);
+  // The one actor left fills each batch on its own with the current weights: the lag stays small.
+  EXPECT_LE(watch.latest().policy_lag_max, 2.0F);
   a1 = run.actor(1);  // restarted: rejoins on the current weights
   const std::uint64_t v = watch.latest().policy_version;
   ASSERT_TRUE(watch.wait_for_actor([&](const wire::ActorStatus& s) { return s.actor_id == "actor-1" && s.policy_version >= v; }, 30s));
   ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 2 && s.update >= 7; }, 60s))
       << learner->log();
 
+  const pid_t killed_pid = learner->pid();
   learner->kill(SIGKILL);
   ASSERT_TRUE(learner->wait_for_exit(10s).has_value());
-  // Every checkpoint left behind loads (atomic writes: no torn file), at most keep_checkpoints of them.
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(run.run_dir() / "checkpoints")) files.push_back(e.path());
+  // Every checkpoint left behind loads (atomic writes: no torn file), at most keep_checkpoints of them. A kill
+  // during a write may leave its temporary file (".update_N.safetensors.tmp.PID"), never a torn checkpoint.
+  auto checkpoint_files = [&](bool temporary) {
+    std::vector<std::filesystem::path> out;
+    for (const auto& e : std::filesystem::directory_iterator(run.run_dir() / "checkpoints")) {
+      const std::string name = e.path().filename().string();
+      const bool killed_write = name.starts_with(".update_") && name.ends_with(".tmp." + std::to_string(killed_pid));
+      if (temporary ? killed_write : (name.starts_with("update_") && name.ends_with(".safetensors"))) out.push_back(e.path());
+    }
+    return out;
+  };
+  const auto files = checkpoint_files(false);
   EXPECT_LE(files.size(), 3U);
   for (const auto& f : files) EXPECT_NO_THROW((void)load_policy_checkpoint(f, 1)) << f;
   const auto ckpt = latest_checkpoint(run.run_dir() / "checkpoints");
@@ -226,6 +249,7 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
       90s))
       << resumed->log();
   EXPECT_NE(resumed->log().find("resumed"), std::string::npos) << resumed->log();
+  EXPECT_TRUE(checkpoint_files(true).empty()) << "the resumed learner removes the killed one's unfinished write\n" << resumed->log();
   // The resumed learner starts from the checkpoint's counters, and its first update continues them exactly.
   EXPECT_NE(resumed->log().find(fmt::format("at update {} ({} env steps, weights v{})", saved.updates, saved.env_steps,
                                             saved.policy_version)),
@@ -244,9 +268,7 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
   EXPECT_TRUE(a1->running());
 }
 
-// DISABLED (known failing, see the 2026-12-15 closing note on issue 5): the learner finishes its updates but does
-// not exit, and actors keep acting with version-0 weights (policy lag grows by one per update).
-TEST(DistributedTraining, DISABLED_SigtermCheckpointsAndExitsZero) {
+TEST(DistributedTraining, SigtermCheckpointsAndExitsZero) {
   testing::TempDir dir;
   TestRun run(dir, testing::tiny_run_config(100000));
   StatusWatcher watch(run.run());
@@ -268,9 +290,7 @@ TEST(DistributedTraining, DISABLED_SigtermCheckpointsAndExitsZero) {
 
 // The learner in one network namespace, an actor in another, joined by a veth pair, on cluster.xml with
 // unicast peers (tests/learner/multihost_netns_test.sh); skipped where namespaces cannot be created.
-// DISABLED (known failing, see the 2026-12-15 closing note on issue 5): the learner finishes its updates but does
-// not exit, and actors keep acting with version-0 weights (policy lag grows by one per update).
-TEST(DistributedTraining, DISABLED_MultiHostOverVethWithClusterXml) {
+TEST(DistributedTraining, MultiHostOverVethWithClusterXml) {
   testing::TempDir dir;
   const auto maps = testing::write_test_maps(dir);
   const std::string cmd = std::string("bash '") + SURVEYOR_TEST_SOURCE_DIR + "/tests/learner/multihost_netns_test.sh' '" +

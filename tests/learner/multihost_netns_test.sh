@@ -28,7 +28,7 @@ checkpoint_every: 0
 log_every_seconds: 0
 heartbeat_seconds: 0.2
 actor_timeout_seconds: 2
-learner_timeout_seconds: 5
+learner_timeout_seconds: 40
 YAML
 cp "$MAPS" "$WORK/maps.mapset"
 
@@ -46,6 +46,14 @@ unshare -rn bash -euo pipefail -c '
   nsenter -t $ACTOR_NS -n ip link set lo up
   nsenter -t $ACTOR_NS -n ip addr add 10.201.0.2/24 dev veth-a
   nsenter -t $ACTOR_NS -n ip link set veth-a up
+  # Wait until both ends are up: Cyclone announces a new participant (SPDP) at once and then only every
+  # 30 s, so an announcement sent before the link carries is lost for that long (the actor then waits for
+  # the learner up to learner_timeout_seconds, 40 here).
+  for _ in $(seq 100); do
+    if ip -o link show veth-l | grep -q "state UP" &&
+       nsenter -t $ACTOR_NS -n ip -o link show veth-a | grep -q "state UP"; then break; fi
+    sleep 0.05
+  done
   export CYCLONEDDS_URI="file://$SRC/deploy/cyclonedds/cluster.xml"
   SURVEYOR_DDS_INTERFACE=veth-l SURVEYOR_DDS_PEER=10.201.0.1 \
     "$BIN/surveyor-learner" --run netns --run-dir "$WORK/run" --config "$WORK/run.yaml" > "$WORK/learner.log" 2>&1 &
@@ -55,7 +63,8 @@ unshare -rn bash -euo pipefail -c '
     > "$WORK/actor.log" 2>&1 &
   ACTOR=$!
   status=0
-  timeout 120 tail --pid=$LEARNER -f /dev/null || status=$?
+  # A learner that has not finished in 90 s has failed; SIGKILL it so that the wait below cannot hang.
+  timeout 90 tail --pid=$LEARNER -f /dev/null || { status=$?; kill -9 $LEARNER 2>/dev/null || true; }
   wait $LEARNER || status=$?
   kill $ACTOR 2>/dev/null || true
   wait $ACTOR 2>/dev/null || true

@@ -68,9 +68,7 @@ struct LaunchRun {
   }
 };
 
-// DISABLED (known failing, see the 2026-12-15 closing note on issue 5): the learner finishes its updates but does
-// not exit, and actors keep acting with version-0 weights (policy lag grows by one per update).
-TEST(Launch, DISABLED_TrainsToTheBudgetWithALiveMonitorAndOneLogPerProcess) {
+TEST(Launch, TrainsToTheBudgetWithALiveMonitorAndOneLogPerProcess) {
   LaunchRun r(6);
   auto monitor = std::make_unique<ChildProcess>(
       std::vector<std::string>{testing::bin("surveyor"), "monitor", "--run", r.run, "--timeout", "90", "--json",
