@@ -56,6 +56,15 @@ class ActorRoster {
     it->second = {Clock::now(), true, s};
   }
 
+  // An accepted chunk is as good a sign of life as a heartbeat (a fast run may train on an actor's chunks
+  // before its first heartbeat arrives).
+  void sent_chunk(const std::string& actor_id, std::uint64_t policy_version) {
+    auto [it, fresh] = actors_.try_emplace(actor_id);
+    if (fresh || !it->second.alive) spdlog::info("actor '{}' joined (first chunk, weights v{})", actor_id, policy_version);
+    it->second.last = Clock::now();
+    it->second.alive = true;
+  }
+
   // Ages out silent actors; returns how many are alive, at most `alive_writers` (DDS liveliness sees a
   // SIGKILLed actor within the 2 s lease, the heartbeat age catches a hung one).
   std::uint32_t alive(std::uint32_t alive_writers) {
@@ -94,6 +103,15 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   validate(rc.dist);
   const std::filesystem::path checkpoint_dir = options.run_dir / "checkpoints";
   std::filesystem::create_directories(checkpoint_dir);
+  // A learner killed while writing a checkpoint leaves its temporary file (".update_N.safetensors.tmp.PID",
+  // never renamed, so never taken for a checkpoint): remove such leftovers of earlier learners of this run.
+  for (const auto& entry : std::filesystem::directory_iterator(checkpoint_dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(".update_") && name.find(".safetensors.tmp.") != std::string::npos) {
+      spdlog::warn("removing {}: an unfinished checkpoint write", entry.path().string());
+      std::filesystem::remove(entry.path());
+    }
+  }
 
   // The policy and its counters, fresh or from the checkpoint (as train_local does).
   std::unique_ptr<rl::Policy> policy;
@@ -246,6 +264,7 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
       while (batch_transitions < batch_size && !backlog.empty()) {
         if (batch.size() == batch_chunks) batch.emplace_back();
         if (intake.offer(backlog.front(), counters.policy_version, batch[batch_chunks]) == ChunkIntake::Outcome::kAccepted) {
+          roster.sent_chunk(backlog.front().actor_id, backlog.front().policy_version);
           batch_transitions += batch[batch_chunks].transitions();
           ++batch_chunks;
         }
