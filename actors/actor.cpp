@@ -73,7 +73,8 @@ ActorResult run_actor(const ActorOptions& o) {
     if (!force && seconds_since(last_heartbeat) < rc.dist.heartbeat_seconds) return;
     heartbeat.policy_version = result.last_version;
     heartbeat.env_steps = static_cast<std::uint64_t>(worker.env_steps());
-    heartbeat.steps_per_second = static_cast<float>(static_cast<double>(worker.env_steps()) / std::max(seconds_since(start), 1e-9));
+    heartbeat.steps_per_second =
+        static_cast<float>(static_cast<double>(worker.env_steps()) / std::max(seconds_since(start), 1e-9));
     (void)heartbeat_writer.try_publish(heartbeat);
     last_heartbeat = Clock::now();
   };
@@ -88,11 +89,13 @@ ActorResult run_actor(const ActorOptions& o) {
   auto take_weights = [&] {
     for (const wire::PolicyWeights& w : weights_reader.take_all()) {
       if (auto bad = wire::validate_weights(w)) {
-        spdlog::warn("actor '{}': ignored weights v{}: {} ({})", o.actor_id, w.version, wire::to_string(bad->reason), bad->detail);
+        spdlog::warn("actor '{}': ignored weights v{}: {} ({})", o.actor_id, w.version, wire::to_string(bad->reason),
+                     bad->detail);
         continue;
       }
       learner::load_wire_weights(w, *policy);  // throws on a layout mismatch: a config error, fatal
-      if (!have_weights) spdlog::info("actor '{}': got weights v{} (update {})", o.actor_id, w.version, w.learner_update);
+      if (!have_weights)
+        spdlog::info("actor '{}': got weights v{} (update {})", o.actor_id, w.version, w.learner_update);
       have_weights = true;
       sent_with_version = 0;
       result.last_version = w.version;
@@ -136,10 +139,11 @@ ActorResult run_actor(const ActorOptions& o) {
   result.env_steps = worker.env_steps();
   send_heartbeat(true);
   if (result.exit == ActorExit::kLearnerGone) {
-    spdlog::warn("actor '{}': learner gone for more than {:.0f}s; exiting", o.actor_id, rc.dist.learner_timeout_seconds);
+    spdlog::warn("actor '{}': learner gone for more than {:.0f}s; exiting", o.actor_id,
+                 rc.dist.learner_timeout_seconds);
   }
-  spdlog::info("actor '{}' done: {} chunks, {} env steps, {} weight versions loaded (last v{})", o.actor_id, result.chunks,
-               result.env_steps, result.weight_updates, result.last_version);
+  spdlog::info("actor '{}' done: {} chunks, {} env steps, {} weight versions loaded (last v{})", o.actor_id,
+               result.chunks, result.env_steps, result.weight_updates, result.last_version);
   return result;
 }
 

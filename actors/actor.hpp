@@ -19,11 +19,11 @@ namespace surveyor::actors {
 
 struct ActorOptions {
   learner::RunConfig config;
-  std::string run;                 // the DDS partition of the learner to serve
-  std::string actor_id;            // unique within the run
-  std::vector<Map> maps;           // training maps
-  std::uint64_t seed = 1;          // envs and action sampling
-  std::int64_t max_chunks = -1;    // stop after this many chunks (tests); -1 = until stopped
+  std::string run;                          // the DDS partition of the learner to serve
+  std::string actor_id;                     // unique within the run
+  std::vector<Map> maps;                    // training maps
+  std::uint64_t seed = 1;                   // envs and action sampling
+  std::int64_t max_chunks = -1;             // stop after this many chunks (tests); -1 = until stopped
   const std::atomic<bool>* stop = nullptr;  // set from a signal handler
 };
 

@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "actors/actor.hpp"
 #include "common/maps/map_set.hpp"

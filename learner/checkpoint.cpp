@@ -113,10 +113,10 @@ LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threa
   const models::ActorCriticConfig& actual = loaded.model->config();
   if (actual.height != expected.height || actual.width != expected.width || actual.channels != expected.channels ||
       actual.input_scale != expected.input_scale) {
-    throw std::runtime_error(fmt::format(
-        "{}: the network ({}x{}x{}, input scale {}) does not match ppo.config ({}x{}x{}, {})", path.string(), actual.height,
-        actual.width, actual.channels, actual.input_scale, expected.height, expected.width, expected.channels,
-        expected.input_scale));
+    throw std::runtime_error(
+        fmt::format("{}: the network ({}x{}x{}, input scale {}) does not match ppo.config ({}x{}x{}, {})",
+                    path.string(), actual.height, actual.width, actual.channels, actual.input_scale, expected.height,
+                    expected.width, expected.channels, expected.input_scale));
   }
   out.policy = std::make_unique<rl::Policy>(std::move(loaded.model), vec_env_config(out.info.config, 1, 0).observation);
   out.optimizer = std::move(loaded.optimizer);

@@ -22,13 +22,13 @@ namespace surveyor::learner {
 
 struct TrainingCounters {
   std::int64_t updates = 0;
-  std::int64_t env_steps = 0;       // PPO's own env steps
+  std::int64_t env_steps = 0;            // PPO's own env steps
   std::int64_t demonstration_steps = 0;  // env steps driven by the frontier planner for the warm start
   std::uint64_t policy_version = 0;
-  nn::Rng::State sampling_rng{};  // the rollout worker's action sampling stream
-  nn::Rng::State shuffle_rng{};   // the learner's minibatch shuffling stream
+  nn::Rng::State sampling_rng{};     // the rollout worker's action sampling stream
+  nn::Rng::State shuffle_rng{};      // the learner's minibatch shuffling stream
   std::uint64_t chunk_sequence = 0;  // the rollout worker's next chunk number
-  rl::VecEnvSnapshot envs;        // the vector env's map / start stream and every running episode
+  rl::VecEnvSnapshot envs;           // the vector env's map / start stream and every running episode
 };
 
 struct PolicyCheckpoint {

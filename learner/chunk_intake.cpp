@@ -24,7 +24,8 @@ double LagHistogram::mean() const {
   const std::uint64_t n = total();
   if (n == 0) return 0.0;
   double sum = 0.0;
-  for (std::size_t lag = 0; lag < counts.size(); ++lag) sum += static_cast<double>(lag) * static_cast<double>(counts[lag]);
+  for (std::size_t lag = 0; lag < counts.size(); ++lag)
+    sum += static_cast<double>(lag) * static_cast<double>(counts[lag]);
   return sum / static_cast<double>(n);
 }
 

@@ -80,7 +80,9 @@ wire::ChunkLimits chunk_limits(const PpoConfig& config) {
   return limits;
 }
 
-int actor_envs(const RunConfig& config) { return config.dist.actor_envs > 0 ? config.dist.actor_envs : config.ppo.num_envs; }
+int actor_envs(const RunConfig& config) {
+  return config.dist.actor_envs > 0 ? config.dist.actor_envs : config.ppo.num_envs;
+}
 
 int chunks_per_batch(const RunConfig& config) {
   const int envs = actor_envs(config);

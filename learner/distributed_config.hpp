@@ -17,15 +17,15 @@
 namespace surveyor::learner {
 
 struct DistributedConfig {
-  int max_policy_lag = 4;              // chunks older than this many weight versions are dropped
-  int actor_envs = 0;                  // envs per actor (0 = num_envs)
-  int actor_threads = 1;               // NN threads per actor
-  double heartbeat_seconds = 0.5;      // actor heartbeat (ActorStatus) period
-  double actor_timeout_seconds = 10.0; // the learner counts an actor dead after this long without a heartbeat
+  int max_policy_lag = 4;                 // chunks older than this many weight versions are dropped
+  int actor_envs = 0;                     // envs per actor (0 = num_envs)
+  int actor_threads = 1;                  // NN threads per actor
+  double heartbeat_seconds = 0.5;         // actor heartbeat (ActorStatus) period
+  double actor_timeout_seconds = 10.0;    // the learner counts an actor dead after this long without a heartbeat
   double learner_timeout_seconds = 30.0;  // an actor exits after the learner is gone this long
-  double status_seconds = 1.0;         // learner status period while it waits for chunks
-  int trajectory_max_samples = 64;     // chunks buffered in the learner's reader, all actors together
-  int trajectory_max_per_actor = 16;   // ... per actor
+  double status_seconds = 1.0;            // learner status period while it waits for chunks
+  int trajectory_max_samples = 64;        // chunks buffered in the learner's reader, all actors together
+  int trajectory_max_per_actor = 16;      // ... per actor
 
   [[nodiscard]] dds::TrajectoryLimits trajectory_limits() const;
 };
@@ -41,7 +41,8 @@ struct RunConfig {
 };
 // Defaults, then `config_file` (if not empty), then each "--key=value" of `overrides`, then validation.
 // Errors name the file or the field.
-[[nodiscard]] RunConfig load_run_config(const std::filesystem::path& config_file, const std::vector<std::string>& overrides);
+[[nodiscard]] RunConfig load_run_config(const std::filesystem::path& config_file,
+                                        const std::vector<std::string>& overrides);
 // Writes every field as JSON (which load_run_config reads back exactly), atomically: how `surveyor launch`
 // hands one config to the learner and every actor.
 void save_run_config(const std::filesystem::path& path, const RunConfig& config);

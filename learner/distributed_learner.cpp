@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/dds/participant.hpp"
 #include "common/dds/reader.hpp"
@@ -52,7 +52,8 @@ class ActorRoster {
 
   void heard(const wire::ActorStatus& s) {
     auto [it, fresh] = actors_.try_emplace(s.actor_id);
-    if (fresh || !it->second.alive) spdlog::info("actor '{}' joined (pid {} on {}, weights v{})", s.actor_id, s.pid, s.host, s.policy_version);
+    if (fresh || !it->second.alive)
+      spdlog::info("actor '{}' joined (pid {} on {}, weights v{})", s.actor_id, s.pid, s.host, s.policy_version);
     it->second = {Clock::now(), true, s};
   }
 
@@ -60,7 +61,8 @@ class ActorRoster {
   // before its first heartbeat arrives).
   void sent_chunk(const std::string& actor_id, std::uint64_t policy_version) {
     auto [it, fresh] = actors_.try_emplace(actor_id);
-    if (fresh || !it->second.alive) spdlog::info("actor '{}' joined (first chunk, weights v{})", actor_id, policy_version);
+    if (fresh || !it->second.alive)
+      spdlog::info("actor '{}' joined (first chunk, weights v{})", actor_id, policy_version);
     it->second.last = Clock::now();
     it->second.alive = true;
   }
@@ -127,11 +129,13 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
       throw std::runtime_error(fmt::format("{}: not a valid checkpoint: {}", options.resume_from.string(), what));
     }
     if (!loaded.optimizer) {
-      throw std::runtime_error(fmt::format("{}: no optimiser state (an exported policy cannot be resumed)", options.resume_from.string()));
+      throw std::runtime_error(
+          fmt::format("{}: no optimiser state (an exported policy cannot be resumed)", options.resume_from.string()));
     }
     if (loaded.info.config.obs_output != config.obs_output) {
-      throw std::runtime_error(fmt::format("{}: checkpoint has obs_output {}, the config says {}", options.resume_from.string(),
-                                           loaded.info.config.obs_output, config.obs_output));
+      throw std::runtime_error(fmt::format("{}: checkpoint has obs_output {}, the config says {}",
+                                           options.resume_from.string(), loaded.info.config.obs_output,
+                                           config.obs_output));
     }
     policy = std::move(loaded.policy);
     saved_optimizer = std::move(loaded.optimizer);
@@ -176,18 +180,21 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
 
   MetricsLog metrics(options.run_dir / "metrics.jsonl");
   std::ofstream dist_log(options.run_dir / "distributed.jsonl", std::ios::app);
-  if (!dist_log) throw std::runtime_error(fmt::format("{}: cannot open for appending", (options.run_dir / "distributed.jsonl").string()));
+  if (!dist_log)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open for appending", (options.run_dir / "distributed.jsonl").string()));
   const std::int64_t total_updates = config.num_updates();
   const auto batch_size = static_cast<std::size_t>(config.batch_size());
-  spdlog::info("learner of run '{}': batch {} transitions, {} updates, max policy lag {}, config: {}", options.run, batch_size,
-               total_updates, rc.dist.max_policy_lag, describe(rc));
+  spdlog::info("learner of run '{}': batch {} transitions, {} updates, max policy lag {}, config: {}", options.run,
+               batch_size, total_updates, rc.dist.max_policy_lag, describe(rc));
 
   std::vector<std::filesystem::path> kept = periodic_checkpoints(checkpoint_dir);
   DistributedLearnerResult result;
   auto save = [&] {
     const auto path = checkpoint_dir / fmt::format("update_{:07d}.safetensors", counters.updates);
     counters.shuffle_rng = learner.rng().state();
-    save_policy_checkpoint(path, *policy, &learner.optimizer(), PolicyCheckpoint{config, counters, options.maps_label, {}});
+    save_policy_checkpoint(path, *policy, &learner.optimizer(),
+                           PolicyCheckpoint{config, counters, options.maps_label, {}});
     if (std::find(kept.begin(), kept.end(), path) == kept.end()) kept.push_back(path);
     while (static_cast<int>(kept.size()) > std::max(1, config.keep_checkpoints)) {
       std::filesystem::remove(kept.front());
@@ -220,7 +227,9 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     }
     if (!added) return;
     std::stable_sort(backlog.begin(), backlog.end(),
-                     [](const wire::TrajectoryChunk& x, const wire::TrajectoryChunk& y) { return x.policy_version > y.policy_version; });
+                     [](const wire::TrajectoryChunk& x, const wire::TrajectoryChunk& y) {
+                       return x.policy_version > y.policy_version;
+                     });
     while (backlog.size() > backlog_limit) {
       backlog.pop_back();
       intake.drop_unoffered();
@@ -263,7 +272,8 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
       drain();
       while (batch_transitions < batch_size && !backlog.empty()) {
         if (batch.size() == batch_chunks) batch.emplace_back();
-        if (intake.offer(backlog.front(), counters.policy_version, batch[batch_chunks]) == ChunkIntake::Outcome::kAccepted) {
+        if (intake.offer(backlog.front(), counters.policy_version, batch[batch_chunks]) ==
+            ChunkIntake::Outcome::kAccepted) {
           roster.sent_chunk(backlog.front().actor_id, backlog.front().policy_version);
           batch_transitions += batch[batch_chunks].transitions();
           ++batch_chunks;
@@ -331,28 +341,32 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
              << std::flush;
     if (seconds_since(last_log) >= config.log_every_seconds || counters.updates == total_updates) {
       last_log = Clock::now();
-      const double eta = static_cast<double>(total_updates - counters.updates) * static_cast<double>(batch_size) / std::max(sps, 1e-9);
+      const double eta =
+          static_cast<double>(total_updates - counters.updates) * static_cast<double>(batch_size) / std::max(sps, 1e-9);
       fmt::print(stderr,
-                 "[learner] update {}/{}  env steps {}  {:.0f} steps/s  actors {}  lag mean {:.2f} max {}  dropped {}  rejected {}  "
+                 "[learner] update {}/{}  env steps {}  {:.0f} steps/s  actors {}  lag mean {:.2f} max {}  dropped {}  "
+                 "rejected {}  "
                  "episodes {}  return {:.1f}  success {:.1f}%  kl {:.4f}  clip {:.3f}  eta {:.0f}s\n",
-                 counters.updates, total_updates, counters.env_steps, sps, alive, lag.mean(), lag.max(), intake.dropped(),
-                 intake.rejects().total(), window.total(), window.mean_return(), 100.0 * window.success_rate(), m.loss.approx_kl,
-                 m.loss.clipfrac, eta);
+                 counters.updates, total_updates, counters.env_steps, sps, alive, lag.mean(), lag.max(),
+                 intake.dropped(), intake.rejects().total(), window.total(), window.mean_return(),
+                 100.0 * window.success_rate(), m.loss.approx_kl, m.loss.clipfrac, eta);
     }
     if (config.checkpoint_every > 0 && counters.updates % config.checkpoint_every == 0) save();
   }
   result.stopped = stop_requested();
   chunk_reader.reset();  // no more chunks: actors see the reader go at once
-  if (result.final_checkpoint.empty() || result.final_checkpoint.filename() != fmt::format("update_{:07d}.safetensors", counters.updates)) {
+  if (result.final_checkpoint.empty() ||
+      result.final_checkpoint.filename() != fmt::format("update_{:07d}.safetensors", counters.updates)) {
     save();
   }
   fill_status(roster.alive(heartbeat_reader.alive_writers()));
   status_writer.publish(status);
   result.updates = counters.updates;
   result.env_steps = counters.env_steps;
-  spdlog::info("learner done: {} updates, {} env steps, chunks accepted {} dropped {} rejected {} ({}), lag histogram [{}]",
-               counters.updates, counters.env_steps, intake.accepted(), intake.dropped(), intake.rejects().total(),
-               intake.rejects().summary(), fmt::join(intake.total_lag().counts, ", "));
+  spdlog::info(
+      "learner done: {} updates, {} env steps, chunks accepted {} dropped {} rejected {} ({}), lag histogram [{}]",
+      counters.updates, counters.env_steps, intake.accepted(), intake.dropped(), intake.rejects().total(),
+      intake.rejects().summary(), fmt::join(intake.total_lag().counts, ", "));
   return result;
 }
 

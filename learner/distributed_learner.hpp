@@ -20,12 +20,12 @@ namespace surveyor::learner {
 
 struct DistributedLearnerOptions {
   RunConfig config;
-  std::string run;                      // the DDS partition: only actors of this run are heard
-  std::filesystem::path run_dir;        // metrics.jsonl, distributed.jsonl, checkpoints/
-  std::filesystem::path resume_from;    // a checkpoint to continue from (empty: start fresh)
+  std::string run;                                // the DDS partition: only actors of this run are heard
+  std::filesystem::path run_dir;                  // metrics.jsonl, distributed.jsonl, checkpoints/
+  std::filesystem::path resume_from;              // a checkpoint to continue from (empty: start fresh)
   std::string maps_label = "distributed actors";  // stored in checkpoints
-  std::int64_t stop_after_updates = -1; // stop (with a checkpoint) after this many updates; -1 = the budget
-  const std::atomic<bool>* stop = nullptr;  // set from a signal handler: checkpoint and return
+  std::int64_t stop_after_updates = -1;           // stop (with a checkpoint) after this many updates; -1 = the budget
+  const std::atomic<bool>* stop = nullptr;        // set from a signal handler: checkpoint and return
 };
 
 struct DistributedLearnerResult {

@@ -23,7 +23,8 @@ void append(Demonstrations& into, const Demonstrations& more) {
     into = more;
     return;
   }
-  if (into.observation_size != more.observation_size) throw std::invalid_argument("append: demonstrations of different observation sizes");
+  if (into.observation_size != more.observation_size)
+    throw std::invalid_argument("append: demonstrations of different observation sizes");
   into.observations.insert(into.observations.end(), more.observations.begin(), more.observations.end());
   into.actions.insert(into.actions.end(), more.actions.begin(), more.actions.end());
   into.returns.insert(into.returns.end(), more.returns.begin(), more.returns.end());
@@ -37,7 +38,8 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
   const int n = envs.num_envs();
   const auto un = static_cast<std::size_t>(n);
   std::vector<std::unique_ptr<planning::FrontierPlanner>> planners;
-  for (int i = 0; i < n; ++i) planners.push_back(std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}));
+  for (int i = 0; i < n; ++i)
+    planners.push_back(std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}));
   const int steps = static_cast<int>((config.bc_steps + n - 1) / n);
   Demonstrations d;
   d.observation_size = envs.observation_size();
@@ -56,7 +58,8 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
     std::memcpy(d.observations.data() + base * obs, envs.observations().data(), un * obs);
     for (int i = 0; i < n; ++i) {
       const sim::MappingEnv& env = envs.env(i);
-      const std::optional<int> a = planners[static_cast<std::size_t>(i)]->act({env.knowledge(), env.agent(), env.rays()});
+      const std::optional<int> a =
+          planners[static_cast<std::size_t>(i)]->act({env.knowledge(), env.agent(), env.rays()});
       // Nothing reachable left to explore (rare): any move; the episode ends at the step limit.
       labels[static_cast<std::size_t>(i)] = a ? *a : static_cast<int>(rng.next() % rl::kNumActions);
     }
@@ -77,11 +80,12 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
       ++d.episodes;
       d.successes += e.success ? 1 : 0;
     }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_log).count() >= config.log_every_seconds) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_log).count() >=
+        config.log_every_seconds) {
       last_log = std::chrono::steady_clock::now();
       fmt::print(stderr, "[imitation] {} {}/{} steps  episodes {}  success {:.1f}%\n",
-                 driver != nullptr ? "policy-driven (DAgger)" : "demonstrations", base + un,
-                 d.actions.size(), d.episodes, d.episodes > 0 ? 100.0 * d.successes / d.episodes : 0.0);
+                 driver != nullptr ? "policy-driven (DAgger)" : "demonstrations", base + un, d.actions.size(),
+                 d.episodes, d.episodes > 0 ? 100.0 * d.successes / d.episodes : 0.0);
     }
   }
   // Monte Carlo returns: GAE with lambda = 1 and zero values; unfinished episodes are cut at the end
@@ -89,15 +93,18 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
   const std::vector<float> zeros(d.actions.size(), 0.0F), zero_bootstrap(un, 0.0F);
   std::vector<float> advantages(d.actions.size());
   d.returns.resize(d.actions.size());
-  rl::compute_gae(rewards, zeros, dones, zero_bootstrap, steps, n, rl::GaeParams{config.gamma, 1.0F}, advantages, d.returns);
+  rl::compute_gae(rewards, zeros, dones, zero_bootstrap, steps, n, rl::GaeParams{config.gamma, 1.0F}, advantages,
+                  d.returns);
   return d;
 }
 
-ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& demos, rl::Policy& policy, std::uint64_t seed) {
+ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& demos, rl::Policy& policy,
+                                 std::uint64_t seed) {
   if (demos.size() == 0) throw std::invalid_argument("train_imitation: no demonstrations");
   if (demos.observation_size != policy.observation().bytes()) {
-    throw std::invalid_argument(fmt::format("train_imitation: {}-byte demonstrations for a policy of {}-byte observations",
-                                            demos.observation_size, policy.observation().bytes()));
+    throw std::invalid_argument(
+        fmt::format("train_imitation: {}-byte demonstrations for a policy of {}-byte observations",
+                    demos.observation_size, policy.observation().bytes()));
   }
   const std::size_t total = demos.size();
   const auto obs = static_cast<std::size_t>(demos.observation_size);
@@ -146,7 +153,8 @@ ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& 
     m.accuracy = correct / static_cast<double>(seen);
     m.value_loss = vloss / static_cast<double>(seen);
     m.epochs = epoch + 1;
-    fmt::print(stderr, "[imitation] epoch {}/{}  cross-entropy {:.3f}  agreement with the planner {:.1f}%  value loss {:.4f}\n",
+    fmt::print(stderr,
+               "[imitation] epoch {}/{}  cross-entropy {:.3f}  agreement with the planner {:.1f}%  value loss {:.4f}\n",
                m.epochs, config.bc_epochs, m.cross_entropy, 100.0 * m.accuracy, m.value_loss);
   }
   return m;

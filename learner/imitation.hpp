@@ -33,8 +33,8 @@ struct Demonstrations {
 // policy's sampled move is executed instead (DAgger: the labels then cover the states the policy itself
 // reaches, which plain cloning never shows it). `seed` drives the map / start choice and sampling.
 // Progress goes to stderr every log_every_seconds.
-[[nodiscard]] Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector<Map>& maps, std::uint64_t seed,
-                                                    rl::Policy* driver = nullptr);
+[[nodiscard]] Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector<Map>& maps,
+                                                    std::uint64_t seed, rl::Policy* driver = nullptr);
 // Appends `more` to `into` (same observation size).
 void append(Demonstrations& into, const Demonstrations& more);
 
@@ -46,6 +46,7 @@ struct ImitationMetrics {
 };
 
 // bc_epochs passes of shuffled minibatches (PPO's minibatch size) with Adam at bc_learning_rate.
-ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& demos, rl::Policy& policy, std::uint64_t seed);
+ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& demos, rl::Policy& policy,
+                                 std::uint64_t seed);
 
 }  // namespace surveyor::learner

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "learner/distributed_learner.hpp"
 #include "learner/stop_signal.hpp"
@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   std::int64_t stop_after = -1;
   app.add_option("--run", run, "run name (the DDS partition; actors must use the same)")->capture_default_str();
   app.add_option("--run-dir", run_dir, "folder for metrics and checkpoints (default runs/<run>)");
-  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields (the last one given counts)")->take_last();
+  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields (the last one given counts)")
+      ->take_last();
   app.add_flag("--resume", resume, "continue from the latest checkpoint in <run-dir>/checkpoints");
   app.add_option("--resume-from", resume_from, "continue from this checkpoint file");
   app.add_option("--maps-label", maps_label, "what the actors train on (stored in checkpoints)");
@@ -54,7 +55,8 @@ int main(int argc, char** argv) {
     o.maps_label = maps_label;
     o.stop_after_updates = stop_after;
     if (!resume_from.empty()) {
-      if (!std::filesystem::exists(resume_from)) throw std::runtime_error(fmt::format("{}: no such checkpoint", resume_from));
+      if (!std::filesystem::exists(resume_from))
+        throw std::runtime_error(fmt::format("{}: no such checkpoint", resume_from));
       o.resume_from = resume_from;
     } else if (resume) {
       o.resume_from = learner::latest_checkpoint(o.run_dir / "checkpoints");
@@ -65,8 +67,8 @@ int main(int argc, char** argv) {
     learner::install_stop_handlers();
     o.stop = &learner::stop_flag();
     const learner::DistributedLearnerResult r = learner::run_distributed_learner(o);
-    fmt::print("learner finished: updates {} env_steps {} checkpoint {}{}\n", r.updates, r.env_steps, r.final_checkpoint.string(),
-               r.stopped ? " (stopped by signal)" : "");
+    fmt::print("learner finished: updates {} env_steps {} checkpoint {}{}\n", r.updates, r.env_steps,
+               r.final_checkpoint.string(), r.stopped ? " (stopped by signal)" : "");
     return 0;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());

@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/rl/rollout_worker.hpp"
 #include "learner/checkpoint.hpp"
@@ -32,14 +32,15 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
   if (!options.resume_from.empty()) {
     LoadedPolicy loaded = load_policy_checkpoint(options.resume_from, config.threads);
     if (!loaded.optimizer) {
-      throw std::runtime_error(fmt::format("{}: no optimiser state (an exported policy cannot be resumed)",
-                                           options.resume_from.string()));
+      throw std::runtime_error(
+          fmt::format("{}: no optimiser state (an exported policy cannot be resumed)", options.resume_from.string()));
     }
     policy = std::move(loaded.policy);
     saved_optimizer = std::move(loaded.optimizer);
     counters = loaded.info.counters;
     config.total_env_steps = options.config.total_env_steps;  // the budget may be extended on resume
-    spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates, counters.env_steps);
+    spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates,
+                 counters.env_steps);
   } else {
     policy = make_policy(config, config.threads);
     if (!options.init_from.empty()) {
@@ -48,13 +49,15 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
       spdlog::info("initialised from the weights of {} ({} env steps; imitation warm start skipped)",
                    options.init_from.string(), source.info.counters.env_steps);
     } else if (config.bc_steps > 0) {
-      spdlog::info("imitation warm start: {} env steps of frontier-planner demonstrations, {} epochs", config.bc_steps, config.bc_epochs);
+      spdlog::info("imitation warm start: {} env steps of frontier-planner demonstrations, {} epochs", config.bc_steps,
+                   config.bc_epochs);
       Demonstrations demos = collect_demonstrations(config, options.maps, config.seed ^ 0xDE305ULL);
       ImitationMetrics im = train_imitation(config, demos, *policy, config.seed);
       for (int round = 1; round <= config.bc_dagger_rounds; ++round) {
         const std::uint64_t dagger_seed = config.seed ^ (std::uint64_t{0xDA66E7} + static_cast<std::uint64_t>(round));
         append(demos, collect_demonstrations(config, options.maps, dagger_seed, policy.get()));
-        spdlog::info("DAgger round {}/{}: refitting on {} labelled states", round, config.bc_dagger_rounds, demos.size());
+        spdlog::info("DAgger round {}/{}: refitting on {} labelled states", round, config.bc_dagger_rounds,
+                     demos.size());
         im = train_imitation(config, demos, *policy, config.seed + static_cast<std::uint64_t>(round));
       }
       counters.demonstration_steps = static_cast<std::int64_t>(demos.size());
@@ -66,7 +69,8 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
                    100.0 * im.accuracy, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy, config.seed);
+  rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy,
+                           config.seed);
   PpoLearner learner(config, *policy, config.seed);
   if (saved_optimizer) {
     learner.restore_optimizer(*saved_optimizer);
@@ -78,14 +82,16 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
   }
   MetricsLog metrics(options.run_dir / "metrics.jsonl");
   spdlog::info("training on {} maps ({}), {} envs x {} steps per update, {} updates, config: {}", options.maps.size(),
-               options.maps_label, config.num_envs, config.num_steps, config.num_updates(), ppo_config_table(config).describe());
+               options.maps_label, config.num_envs, config.num_steps, config.num_updates(),
+               ppo_config_table(config).describe());
 
   auto save = [&](const std::filesystem::path& path) {
     counters.sampling_rng = worker.rng().state();
     counters.shuffle_rng = learner.rng().state();
     counters.envs = worker.envs().snapshot();
     counters.chunk_sequence = worker.sequence();
-    save_policy_checkpoint(path, *policy, &learner.optimizer(), PolicyCheckpoint{config, counters, options.maps_label, {}});
+    save_policy_checkpoint(path, *policy, &learner.optimizer(),
+                           PolicyCheckpoint{config, counters, options.maps_label, {}});
   };
 
   LocalTrainResult result;
@@ -111,12 +117,15 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     for (const auto& e : chunk.episodes) window.add(e);
 
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    const double sps = static_cast<double>(counters.env_steps - (start_updates * config.batch_size())) / std::max(elapsed, 1e-9);
+    const double sps =
+        static_cast<double>(counters.env_steps - (start_updates * config.batch_size())) / std::max(elapsed, 1e-9);
     metrics.write(counters.updates, counters.env_steps, m, window, sps);
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_log).count() >= config.log_every_seconds ||
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_log).count() >=
+            config.log_every_seconds ||
         counters.updates == total_updates) {
       last_log = std::chrono::steady_clock::now();
-      const double eta = static_cast<double>(total_updates - counters.updates) * config.batch_size() / std::max(sps, 1e-9);
+      const double eta =
+          static_cast<double>(total_updates - counters.updates) * config.batch_size() / std::max(sps, 1e-9);
       fmt::print(stderr,
                  "[train] update {}/{}  env steps {}  {:.0f} steps/s  episodes {}  return {:.1f}  success {:.1f}%  "
                  "steps-to-target {:.1f}  kl {:.4f}  clip {:.3f}  ev {:.2f}  eta {:.0f}s\n",

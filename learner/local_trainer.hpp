@@ -14,12 +14,12 @@ namespace surveyor::learner {
 
 struct LocalTrainOptions {
   PpoConfig config;
-  std::vector<Map> maps;               // training maps
-  std::string maps_label;              // where they came from (file, kind, seed), stored in checkpoints
-  std::filesystem::path run_dir;       // metrics.jsonl, checkpoints/
-  std::filesystem::path resume_from;   // a checkpoint to continue from (empty: start fresh)
-  std::filesystem::path init_from;     // a fresh run starting from this policy's weights (warm_start_policy)
-                                       // instead of the imitation warm start
+  std::vector<Map> maps;                 // training maps
+  std::string maps_label;                // where they came from (file, kind, seed), stored in checkpoints
+  std::filesystem::path run_dir;         // metrics.jsonl, checkpoints/
+  std::filesystem::path resume_from;     // a checkpoint to continue from (empty: start fresh)
+  std::filesystem::path init_from;       // a fresh run starting from this policy's weights (warm_start_policy)
+                                         // instead of the imitation warm start
   std::int64_t stop_after_updates = -1;  // stop early (tests, time-boxed runs); -1 = run the budget
 };
 

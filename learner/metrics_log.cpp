@@ -59,15 +59,15 @@ void MetricsLog::write(std::int64_t update, std::int64_t env_steps, const Update
   // JSON has no NaN: metrics without data yet are written as null.
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   nlohmann::json j{{"update", update},
-                         {"global_step", env_steps},
-                         {"charts/SPS", sps},
-                         {"charts/learning_rate", m.learning_rate},
-                         {"charts/episodic_return", num(w.mean_return())},
-                         {"charts/episodic_length", num(w.mean_length())},
-                         {"charts/success_rate", num(w.success_rate())},
-                         {"charts/steps_to_target", num(w.mean_success_length())},
-                         {"charts/final_exposure", num(w.mean_final_exposure())},
-                         {"charts/episodes", w.total()},
+                   {"global_step", env_steps},
+                   {"charts/SPS", sps},
+                   {"charts/learning_rate", m.learning_rate},
+                   {"charts/episodic_return", num(w.mean_return())},
+                   {"charts/episodic_length", num(w.mean_length())},
+                   {"charts/success_rate", num(w.success_rate())},
+                   {"charts/steps_to_target", num(w.mean_success_length())},
+                   {"charts/final_exposure", num(w.mean_final_exposure())},
+                   {"charts/episodes", w.total()},
                    {"losses/explained_variance", num(m.explained_variance)},
                    {"losses/grad_norm", m.grad_norm}};
   for (const auto& [name, value] : m.loss.named()) j[name] = value;

@@ -33,7 +33,8 @@ class MetricsLog {
  public:
   // Appends to `path` (so a resumed run continues the same file); throws naming the path on failure.
   explicit MetricsLog(const std::filesystem::path& path);
-  void write(std::int64_t update, std::int64_t env_steps, const UpdateMetrics& m, const EpisodeWindow& window, double sps);
+  void write(std::int64_t update, std::int64_t env_steps, const UpdateMetrics& m, const EpisodeWindow& window,
+             double sps);
 
  private:
   std::filesystem::path path_;

@@ -15,7 +15,8 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
 
 std::string PolicyPlanner::name() const {
   std::string n = options_.sample ? "ppo (sampled)" : "ppo (greedy)";
-  if (options_.fallback_after > 0) n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);
+  if (options_.fallback_after > 0)
+    n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);
   return n;
 }
 

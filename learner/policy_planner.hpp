@@ -24,9 +24,9 @@
 namespace surveyor::learner {
 
 struct PolicyPlannerOptions {
-  bool sample = false;       // sample from the policy instead of taking its most probable move
-  std::uint64_t seed = 1;    // for sampling
-  int fallback_after = 0;    // 0 = never fall back; else moves without a new cell before the frontier planner steps in
+  bool sample = false;     // sample from the policy instead of taking its most probable move
+  std::uint64_t seed = 1;  // for sampling
+  int fallback_after = 0;  // 0 = never fall back; else moves without a new cell before the frontier planner steps in
   planning::FrontierConfig fallback;  // the fallback planner's settings
 };
 

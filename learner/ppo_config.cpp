@@ -52,7 +52,8 @@ void validate(const PpoConfig& c) {
   auto bad = [](const char* field, const auto& value, const char* rule) {
     throw std::invalid_argument(fmt::format("config field '{}' = {} {}", field, value, rule));
   };
-  if (!(c.target_exposure > 0.0 && c.target_exposure <= 1.0)) bad("target_exposure", c.target_exposure, "is outside (0, 1]");
+  if (!(c.target_exposure > 0.0 && c.target_exposure <= 1.0))
+    bad("target_exposure", c.target_exposure, "is outside (0, 1]");
   if (!(c.obs_scale > 0.0F)) bad("obs_scale", c.obs_scale, "must be > 0");
   if (c.num_envs < 1) bad("num_envs", c.num_envs, "must be >= 1");
   if (c.num_steps < 1) bad("num_steps", c.num_steps, "must be >= 1");

@@ -12,47 +12,47 @@ namespace surveyor::learner {
 
 struct PpoConfig {
   // Task and observation.
-  double target_exposure = 0.98;     // episode succeeds at this exposure
-  int max_steps = 400;               // episode step limit
-  float collision_penalty = 2.0F;    // l of the paper's reward
-  float exposure_reward_scale = 0.1F;  // d of the paper's reward
-  float exposure_reward_linear = 0.0F; // w: reward d * n_new * (E^4 + w); 0 = the paper's (common/sim/mapping_env.hpp)
-  int obs_window = 128;              // agent-centred crop side, cells
-  int obs_output = 64;               // network input side, pixels (window / output = pooling factor)
-  std::string obs_pooling = "max";   // max | mean
-  int obs_global_window = 0;         // second channel: this crop pooled to obs_output (0 = one channel, the paper's)
+  double target_exposure = 0.98;        // episode succeeds at this exposure
+  int max_steps = 400;                  // episode step limit
+  float collision_penalty = 2.0F;       // l of the paper's reward
+  float exposure_reward_scale = 0.1F;   // d of the paper's reward
+  float exposure_reward_linear = 0.0F;  // w: reward d * n_new * (E^4 + w); 0 = the paper's (common/sim/mapping_env.hpp)
+  int obs_window = 128;                 // agent-centred crop side, cells
+  int obs_output = 64;                  // network input side, pixels (window / output = pooling factor)
+  std::string obs_pooling = "max";      // max | mean
+  int obs_global_window = 0;            // second channel: this crop pooled to obs_output (0 = one channel, the paper's)
   std::string obs_global_pooling = "mean";  // pooling of the global channel: max | mean
-  float obs_scale = 1.0F / 30.0F;    // network input = cell value * obs_scale (obstacle 1, unknown 0.5)
-  bool random_start = true;          // training episodes start on a random free cell
+  float obs_scale = 1.0F / 30.0F;           // network input = cell value * obs_scale (obstacle 1, unknown 0.5)
+  bool random_start = true;                 // training episodes start on a random free cell
   // Rollouts.
-  int num_envs = 16;                 // environments stepped together (per actor in distributed mode)
-  int num_steps = 128;               // rollout length per env per update
+  int num_envs = 16;                         // environments stepped together (per actor in distributed mode)
+  int num_steps = 128;                       // rollout length per env per update
   std::int64_t total_env_steps = 2'000'000;  // training budget
-  std::uint64_t seed = 1;            // one seed for weights, sampling and env choice
+  std::uint64_t seed = 1;                    // one seed for weights, sampling and env choice
   // PPO.
-  double learning_rate = 2.5e-4;     // Adam step size (annealed linearly to 0 when anneal_lr)
-  bool anneal_lr = true;             // linear learning-rate annealing over total_env_steps
-  float gamma = 0.99F;               // discount
-  float gae_lambda = 0.95F;          // GAE lambda
-  int num_minibatches = 4;           // minibatches per epoch
-  int update_epochs = 4;             // passes over each rollout
-  bool norm_adv = true;              // normalise advantages per minibatch
-  float clip_coef = 0.1F;            // surrogate clipping
-  bool clip_vloss = true;            // clip the value loss as CleanRL does
-  float ent_coef = 0.01F;            // entropy bonus
-  float vf_coef = 0.5F;              // value-loss weight
-  float max_grad_norm = 0.5F;        // global gradient-norm clip
-  float reward_scale = 0.05F;        // PPO sees reward * reward_scale (the env's reward is the paper's)
+  double learning_rate = 2.5e-4;  // Adam step size (annealed linearly to 0 when anneal_lr)
+  bool anneal_lr = true;          // linear learning-rate annealing over total_env_steps
+  float gamma = 0.99F;            // discount
+  float gae_lambda = 0.95F;       // GAE lambda
+  int num_minibatches = 4;        // minibatches per epoch
+  int update_epochs = 4;          // passes over each rollout
+  bool norm_adv = true;           // normalise advantages per minibatch
+  float clip_coef = 0.1F;         // surrogate clipping
+  bool clip_vloss = true;         // clip the value loss as CleanRL does
+  float ent_coef = 0.01F;         // entropy bonus
+  float vf_coef = 0.5F;           // value-loss weight
+  float max_grad_norm = 0.5F;     // global gradient-norm clip
+  float reward_scale = 0.05F;     // PPO sees reward * reward_scale (the env's reward is the paper's)
   // Imitation warm start (learner/imitation.hpp): 0 = PPO from a random policy, as the paper.
-  std::int64_t bc_steps = 0;         // env steps of frontier-planner demonstrations before PPO
-  int bc_epochs = 4;                 // behaviour-cloning passes over them
-  double bc_learning_rate = 1e-3;    // Adam step size of behaviour cloning
-  int bc_dagger_rounds = 0;          // DAgger rounds after cloning, bc_steps policy-driven steps each
+  std::int64_t bc_steps = 0;       // env steps of frontier-planner demonstrations before PPO
+  int bc_epochs = 4;               // behaviour-cloning passes over them
+  double bc_learning_rate = 1e-3;  // Adam step size of behaviour cloning
+  int bc_dagger_rounds = 0;        // DAgger rounds after cloning, bc_steps policy-driven steps each
   // Engineering.
-  int threads = 2;                   // NN threads of the learner
-  int checkpoint_every = 20;         // updates between checkpoints (0 = only at the end)
-  int keep_checkpoints = 3;          // periodic checkpoints kept on disk
-  double log_every_seconds = 5.0;    // progress-line period
+  int threads = 2;                 // NN threads of the learner
+  int checkpoint_every = 20;       // updates between checkpoints (0 = only at the end)
+  int keep_checkpoints = 3;        // periodic checkpoints kept on disk
+  double log_every_seconds = 5.0;  // progress-line period
 
   [[nodiscard]] int batch_size() const { return num_envs * num_steps; }
   [[nodiscard]] int minibatch_size() const { return batch_size() / num_minibatches; }

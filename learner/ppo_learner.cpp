@@ -41,7 +41,8 @@ PpoLearner::PpoLearner(const PpoConfig& config, rl::Policy& policy, std::uint64_
 
 void PpoLearner::restore_optimizer(const nn::Adam& saved) {
   if (saved.size() != adam_.size()) {
-    throw std::invalid_argument(fmt::format("PpoLearner: saved optimiser holds {} values, the policy has {}", saved.size(), adam_.size()));
+    throw std::invalid_argument(
+        fmt::format("PpoLearner: saved optimiser holds {} values, the policy has {}", saved.size(), adam_.size()));
   }
   std::copy(saved.m().begin(), saved.m().end(), adam_.m().begin());
   std::copy(saved.v().begin(), saved.v().end(), adam_.v().begin());
@@ -68,14 +69,16 @@ void PpoLearner::gather(std::span<const int> indices) {
   }
 }
 
-UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates) {
+UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::int64_t update,
+                                 std::int64_t num_updates) {
   const std::size_t obs_bytes = static_cast<std::size_t>(policy_->observation().bytes());
   // Flatten every chunk into one batch, with GAE computed per chunk on the scaled rewards.
   std::size_t total = 0;
   for (const auto& c : chunks) {
     if (static_cast<std::size_t>(c.observation_size) != obs_bytes) {
-      throw std::invalid_argument(fmt::format("PpoLearner::update: chunk {} of '{}' has {}-byte observations, the policy takes {}",
-                                              c.sequence, c.actor_id, c.observation_size, obs_bytes));
+      throw std::invalid_argument(
+          fmt::format("PpoLearner::update: chunk {} of '{}' has {}-byte observations, the policy takes {}", c.sequence,
+                      c.actor_id, c.observation_size, obs_bytes));
     }
     total += c.transitions();
   }
@@ -124,8 +127,9 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
       gather(std::span<const int>(order).subspan(start, minibatch));
       const int b = static_cast<int>(minibatch);
       const nn::Tensor& head = policy_->model().forward(mb_obs_, b);
-      const nn::PpoLossMetrics m = nn::ppo_loss(
-          head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_}, loss_config, grad_);
+      const nn::PpoLossMetrics m =
+          nn::ppo_loss(head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
+                       loss_config, grad_);
       params.zero_grads();
       policy_->model().backward(grad_);
       grad_norm_sum += nn::clip_grad_norm(params.grads(), config_.max_grad_norm, pool);

@@ -7,12 +7,12 @@
 #include <span>
 #include <vector>
 
+#include "common/nn/losses/ppo_loss.hpp"
+#include "common/nn/optim/adam.hpp"
 #include "common/nn/rng.hpp"
 #include "common/rl/gae.hpp"
 #include "common/rl/policy.hpp"
 #include "common/rl/rollout.hpp"
-#include "common/nn/losses/ppo_loss.hpp"
-#include "common/nn/optim/adam.hpp"
 #include "learner/ppo_config.hpp"
 
 namespace surveyor::learner {
@@ -21,7 +21,7 @@ struct UpdateMetrics {
   nn::PpoLossMetrics loss;          // averaged over the update's minibatches
   double explained_variance = 0.0;  // 1 - Var(R - V) / Var(R) over the batch
   double learning_rate = 0.0;
-  double grad_norm = 0.0;           // mean pre-clip global norm
+  double grad_norm = 0.0;  // mean pre-clip global norm
   int minibatches = 0;
   int epochs_run = 0;
 };

@@ -33,7 +33,8 @@ void to_wire(const rl::RolloutChunk& c, int obs_side, wire::TrajectoryChunk& out
   out.values.assign(c.values.begin(), c.values.end());
   out.rewards.assign(c.rewards.begin(), c.rewards.end());
   out.dones.resize(c.dones.size());
-  std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(), [](float d) { return static_cast<std::uint8_t>(d != 0.0F); });
+  std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(),
+                 [](float d) { return static_cast<std::uint8_t>(d != 0.0F); });
   out.bootstrap_values.assign(c.bootstrap_values.begin(), c.bootstrap_values.end());
   out.episodes.resize(c.episodes.size());
   for (std::size_t i = 0; i < c.episodes.size(); ++i) {
@@ -57,7 +58,8 @@ void from_wire(const wire::TrajectoryChunk& c, rl::RolloutChunk& out) {
   std::copy(c.log_probs.begin(), c.log_probs.end(), out.log_probs.begin());
   std::copy(c.values.begin(), c.values.end(), out.values.begin());
   std::copy(c.rewards.begin(), c.rewards.end(), out.rewards.begin());
-  std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(), [](std::uint8_t d) { return d != 0 ? 1.0F : 0.0F; });
+  std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(),
+                 [](std::uint8_t d) { return d != 0 ? 1.0F : 0.0F; });
   std::copy(c.bootstrap_values.begin(), c.bootstrap_values.end(), out.bootstrap_values.begin());
   out.episodes.resize(c.episodes.size());
   for (std::size_t i = 0; i < c.episodes.size(); ++i) {
@@ -66,7 +68,8 @@ void from_wire(const wire::TrajectoryChunk& c, rl::RolloutChunk& out) {
   }
 }
 
-void weights_to_wire(const rl::Policy& policy, std::uint64_t version, std::uint64_t learner_update, wire::PolicyWeights& out) {
+void weights_to_wire(const rl::Policy& policy, std::uint64_t version, std::uint64_t learner_update,
+                     wire::PolicyWeights& out) {
   const nn::ParameterStore& store = policy.parameters();
   out.version = version;
   out.learner_update = learner_update;
@@ -87,11 +90,12 @@ void weights_to_wire(const rl::Policy& policy, std::uint64_t version, std::uint6
 void load_wire_weights(const wire::PolicyWeights& w, rl::Policy& policy) {
   nn::ParameterStore& store = policy.parameters();
   if (w.model != kPolicyModelName) {
-    throw std::invalid_argument(fmt::format("weights version {}: model '{}', expected '{}'", w.version, w.model, kPolicyModelName));
+    throw std::invalid_argument(
+        fmt::format("weights version {}: model '{}', expected '{}'", w.version, w.model, kPolicyModelName));
   }
   if (w.layout.size() != store.layout().size()) {
-    throw std::invalid_argument(fmt::format("weights version {}: {} tensors, the policy has {} (different configs?)", w.version,
-                                            w.layout.size(), store.layout().size()));
+    throw std::invalid_argument(fmt::format("weights version {}: {} tensors, the policy has {} (different configs?)",
+                                            w.version, w.layout.size(), store.layout().size()));
   }
   std::size_t offset = 0;
   for (std::size_t i = 0; i < w.layout.size(); ++i) {
@@ -99,18 +103,21 @@ void load_wire_weights(const wire::PolicyWeights& w, rl::Policy& policy) {
     const wire::TensorLayout& t = w.layout[i];
     const std::vector<std::uint32_t> shape(info.shape.begin(), info.shape.end());
     if (t.name != info.name || t.shape != shape) {
-      throw std::invalid_argument(fmt::format("weights version {}: tensor {} is '{}' [{}], the policy's is '{}' [{}] (different configs?)",
-                                              w.version, i, t.name, fmt::join(t.shape, ", "), info.name, fmt::join(info.shape, ", ")));
+      throw std::invalid_argument(
+          fmt::format("weights version {}: tensor {} is '{}' [{}], the policy's is '{}' [{}] (different configs?)",
+                      w.version, i, t.name, fmt::join(t.shape, ", "), info.name, fmt::join(info.shape, ", ")));
     }
     if (offset + info.size > w.params.size()) {
-      throw std::invalid_argument(fmt::format("weights version {}: params end inside tensor '{}'", w.version, info.name));
+      throw std::invalid_argument(
+          fmt::format("weights version {}: params end inside tensor '{}'", w.version, info.name));
     }
     const auto dst = store.value(static_cast<int>(i));
     std::copy_n(w.params.begin() + static_cast<std::ptrdiff_t>(offset), info.size, dst.begin());
     offset += info.size;
   }
   if (offset != w.params.size()) {
-    throw std::invalid_argument(fmt::format("weights version {}: {} params, the layout needs {}", w.version, w.params.size(), offset));
+    throw std::invalid_argument(
+        fmt::format("weights version {}: {} params, the layout needs {}", w.version, w.params.size(), offset));
   }
 }
 

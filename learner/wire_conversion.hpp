@@ -23,7 +23,8 @@ void from_wire(const wire::TrajectoryChunk& chunk, rl::RolloutChunk& out);
 inline constexpr const char* kPolicyModelName = "surveyor.actor_critic";
 
 // `out` keeps its buffers' capacity.
-void weights_to_wire(const rl::Policy& policy, std::uint64_t version, std::uint64_t learner_update, wire::PolicyWeights& out);
+void weights_to_wire(const rl::Policy& policy, std::uint64_t version, std::uint64_t learner_update,
+                     wire::PolicyWeights& out);
 // Loads weights that passed wire::validate_weights into `policy`. Throws std::invalid_argument naming the
 // first tensor whose name or shape differs from the policy's (a learner and actor with different configs).
 void load_wire_weights(const wire::PolicyWeights& weights, rl::Policy& policy);

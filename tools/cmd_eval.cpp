@@ -40,12 +40,14 @@ int run_compare(const EvalOptions& o) {
 
 int run_eval(const EvalOptions& o) {
   if (o.maps.empty()) throw std::invalid_argument("eval: --maps FILE is required (or --compare A.json B.json ...)");
-  if (!(o.target > 0.0 && o.target <= 1.0)) throw std::invalid_argument(fmt::format("eval: --target {} is outside (0, 1]", o.target));
+  if (!(o.target > 0.0 && o.target <= 1.0))
+    throw std::invalid_argument(fmt::format("eval: --target {} is outside (0, 1]", o.target));
   if (o.max_steps < 1) throw std::invalid_argument(fmt::format("eval: --max-steps {} must be >= 1", o.max_steps));
   if (o.threads < 1) throw std::invalid_argument(fmt::format("eval: --threads {} must be >= 1", o.threads));
   const auto factory = make_planner_factory(o.planner);
   maps::MapSet set = maps::read_map_set(o.maps);
-  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size()) set.maps.resize(static_cast<std::size_t>(o.limit));
+  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
+    set.maps.resize(static_cast<std::size_t>(o.limit));
   if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", o.maps));
 
   sim::EnvConfig env;
@@ -60,7 +62,8 @@ int run_eval(const EvalOptions& o) {
   run.map_set = std::filesystem::path(o.maps).filename().string();
   run.target = o.target;
   run.max_steps = o.max_steps;
-  spdlog::info("eval {} on {} maps of {} at target {:.0f}%", run.planner_detail, set.maps.size(), o.maps, 100 * o.target);
+  spdlog::info("eval {} on {} maps of {} at target {:.0f}%", run.planner_detail, set.maps.size(), o.maps,
+               100 * o.target);
   run.episodes = run_on_maps(factory, set.maps, env, o.threads, run.planner);
 
   fmt::print("{}\n", format_summary_line(run, summarize(run)));

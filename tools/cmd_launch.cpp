@@ -8,8 +8,8 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -57,7 +57,8 @@ void ensure_loopback_dds(const std::filesystem::path& bin_dir) {
     spdlog::info("launch: CYCLONEDDS_URI={}", uri);
     return;
   }
-  for (const auto& candidate : {bin_dir / "../../deploy/cyclonedds/loopback.xml", std::filesystem::path("deploy/cyclonedds/loopback.xml")}) {
+  for (const auto& candidate :
+       {bin_dir / "../../deploy/cyclonedds/loopback.xml", std::filesystem::path("deploy/cyclonedds/loopback.xml")}) {
     if (std::filesystem::exists(candidate)) {
       const std::string uri = "file://" + std::filesystem::canonical(candidate).string();
       ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
@@ -65,7 +66,8 @@ void ensure_loopback_dds(const std::filesystem::path& bin_dir) {
       return;
     }
   }
-  throw std::runtime_error("launch: CYCLONEDDS_URI is unset and deploy/cyclonedds/loopback.xml was not found; set CYCLONEDDS_URI");
+  throw std::runtime_error(
+      "launch: CYCLONEDDS_URI is unset and deploy/cyclonedds/loopback.xml was not found; set CYCLONEDDS_URI");
 }
 
 int run_launch(CLI::App& cmd, const LaunchOptions& o) {
@@ -75,12 +77,13 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
   if (config.dist.actor_envs == 0) {
     // The same total number of envs as `train --local` with this config, split over the actors.
     if (config.ppo.num_envs % o.actors != 0) {
-      spdlog::warn("launch: num_envs {} is not a multiple of --actors {}; each actor runs {} envs", config.ppo.num_envs, o.actors,
-                   std::max(1, config.ppo.num_envs / o.actors));
+      spdlog::warn("launch: num_envs {} is not a multiple of --actors {}; each actor runs {} envs", config.ppo.num_envs,
+                   o.actors, std::max(1, config.ppo.num_envs / o.actors));
     }
     config.dist.actor_envs = std::max(1, config.ppo.num_envs / o.actors);
   }
-  const std::filesystem::path run_dir = o.run_dir.empty() ? std::filesystem::path("runs") / o.run : std::filesystem::path(o.run_dir);
+  const std::filesystem::path run_dir =
+      o.run_dir.empty() ? std::filesystem::path("runs") / o.run : std::filesystem::path(o.run_dir);
   std::filesystem::create_directories(run_dir / "logs");
   const auto config_path = run_dir / "config.json";
   learner::save_run_config(config_path, config);
@@ -101,7 +104,8 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
 
   const std::filesystem::path bin_dir = self_dir();
   for (const char* exe : {"surveyor-learner", "surveyor-actor"}) {
-    if (!std::filesystem::exists(bin_dir / exe)) throw std::runtime_error(fmt::format("launch: {} not found", (bin_dir / exe).string()));
+    if (!std::filesystem::exists(bin_dir / exe))
+      throw std::runtime_error(fmt::format("launch: {} not found", (bin_dir / exe).string()));
   }
   ensure_loopback_dds(bin_dir);
 
@@ -114,8 +118,9 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
   for (int i = 0; i < o.actors; ++i) {
     actors.push_back(std::make_unique<Child>(
         fmt::format("actor-{}", i),
-        std::vector<std::string>{(bin_dir / "surveyor-actor").string(), "--run", o.run, "--maps", maps_path.string(), "--config",
-                                 config_path.string(), "--id", fmt::format("actor-{}", i), "--index", std::to_string(i)},
+        std::vector<std::string>{(bin_dir / "surveyor-actor").string(), "--run", o.run, "--maps", maps_path.string(),
+                                 "--config", config_path.string(), "--id", fmt::format("actor-{}", i), "--index",
+                                 std::to_string(i)},
         run_dir / "logs" / fmt::format("actor-{}.log", i)));
   }
   std::vector<Child*> all{&learner};
@@ -149,13 +154,15 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
         break;
       }
       if (learner.restarts >= o.max_restarts) {
-        spdlog::error("launch: learner ended ({}) and was restarted {} times; giving up (see {})", describe_wait_status(*st),
-                      learner.restarts, learner.log().string());
+        spdlog::error("launch: learner ended ({}) and was restarted {} times; giving up (see {})",
+                      describe_wait_status(*st), learner.restarts, learner.log().string());
         exit_code = 1;
         break;
       }
-      spdlog::warn("launch: learner ended ({}); restarting it with --resume (see {})", describe_wait_status(*st), learner.log().string());
-      if (std::find(learner.argv().begin(), learner.argv().end(), "--resume") == learner.argv().end()) learner.argv().push_back("--resume");
+      spdlog::warn("launch: learner ended ({}); restarting it with --resume (see {})", describe_wait_status(*st),
+                   learner.log().string());
+      if (std::find(learner.argv().begin(), learner.argv().end(), "--resume") == learner.argv().end())
+        learner.argv().push_back("--resume");
       ++learner.restarts;
       learner.start();
     }
@@ -163,11 +170,12 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
     for (auto& a : actors) {
       if (auto st = a->reap()) {
         if (a->restarts >= o.max_restarts) {
-          spdlog::error("launch: {} ended ({}) after {} restarts; not restarting it (see {})", a->name(), describe_wait_status(*st),
-                        a->restarts, a->log().string());
+          spdlog::error("launch: {} ended ({}) after {} restarts; not restarting it (see {})", a->name(),
+                        describe_wait_status(*st), a->restarts, a->log().string());
           a->restart_at = Clock::time_point::max();
         } else {
-          spdlog::warn("launch: {} ended ({}); restarting it in 1s (see {})", a->name(), describe_wait_status(*st), a->log().string());
+          spdlog::warn("launch: {} ended ({}); restarting it in 1s (see {})", a->name(), describe_wait_status(*st),
+                       a->log().string());
           a->restart_at = Clock::now() + std::chrono::seconds(1);
         }
       }
@@ -197,7 +205,8 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
 
 void add_launch_command(CLI::App& app, CommandTable& table) {
   auto o = std::make_shared<LaunchOptions>();
-  CLI::App* cmd = app.add_subcommand("launch", "train with a local fleet: surveyor-learner + N surveyor-actor over loopback DDS");
+  CLI::App* cmd =
+      app.add_subcommand("launch", "train with a local fleet: surveyor-learner + N surveyor-actor over loopback DDS");
   cmd->add_option("--actors", o->actors, "number of actor processes")->capture_default_str();
   cmd->add_option("--run", o->run, "run name (DDS partition; runs never see each other)")->capture_default_str();
   cmd->add_option("--run-dir", o->run_dir, "folder for config, logs, metrics and checkpoints (default runs/<run>)");

@@ -24,25 +24,25 @@ namespace fs = std::filesystem;
 using maps::MapSet;
 
 struct GenerateArgs {
-  std::string kind;          // d1 | d2
-  int count = 0;             // maps to generate
-  std::uint64_t seed = 0;    // see the seed policy in docs/DATA.md
-  std::string out;           // map-set file to write
+  std::string kind;        // d1 | d2
+  int count = 0;           // maps to generate
+  std::uint64_t seed = 0;  // see the seed policy in docs/DATA.md
+  std::string out;         // map-set file to write
 };
 
 struct ImportArgs {
-  std::string format;              // ros | png | dungeon | houseexpo
-  std::vector<std::string> inputs; // one map per input file
-  std::string out;                 // map-set file to write
-  double resolution = 0.25;        // houseexpo: metres per cell
-  int downscale = 0;               // png / dungeon: pixels per cell side (0: 1 for png, 8 for dungeon)
+  std::string format;               // ros | png | dungeon | houseexpo
+  std::vector<std::string> inputs;  // one map per input file
+  std::string out;                  // map-set file to write
+  double resolution = 0.25;         // houseexpo: metres per cell
+  int downscale = 0;                // png / dungeon: pixels per cell side (0: 1 for png, 8 for dungeon)
 };
 
 struct ExportArgs {
-  std::string file;     // map-set file
-  int index = 0;        // which map
-  std::string format;   // ros | png
-  std::string out;      // the .yaml (ros; the .pgm goes beside it) or the .png
+  std::string file;    // map-set file
+  int index = 0;       // which map
+  std::string format;  // ros | png
+  std::string out;     // the .yaml (ros; the .pgm goes beside it) or the .png
 };
 
 struct StatsArgs {

@@ -66,8 +66,8 @@ int run_monitor(const MonitorOptions& o) {
     if (std::chrono::duration<double>(now - last_actors).count() >= o.actors_every && !reader.actors().empty()) {
       last_actors = now;
       for (const auto& [id, a] : reader.actors()) {
-        fmt::print("[{}]   actor {} (pid {} on {}): weights v{}  env steps {}  {:.0f} steps/s  episodes {}\n", o.run, id, a.pid,
-                   a.host, a.policy_version, a.env_steps, a.steps_per_second, a.episodes);
+        fmt::print("[{}]   actor {} (pid {} on {}): weights v{}  env steps {}  {:.0f} steps/s  episodes {}\n", o.run,
+                   id, a.pid, a.host, a.policy_version, a.env_steps, a.steps_per_second, a.episodes);
       }
       std::fflush(stdout);
     }
@@ -85,7 +85,8 @@ void add_monitor_command(CLI::App& app, CommandTable& table) {
   cmd->add_option("--json", o->json, "append every learner status to this JSON-lines file");
   cmd->add_option("--until-update", o->until_update, "exit once the learner reached this update");
   cmd->add_option("--timeout", o->timeout, "fail if no learner status arrives within this many seconds (0 = wait)");
-  cmd->add_option("--actors-every", o->actors_every, "seconds between actor heartbeat summaries")->capture_default_str();
+  cmd->add_option("--actors-every", o->actors_every, "seconds between actor heartbeat summaries")
+      ->capture_default_str();
   table.add(cmd, [o] { return run_monitor(*o); });
 }
 

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <spdlog/spdlog.h>
 
 #include "tools/commands.hpp"
 
@@ -96,20 +96,25 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, Metri
   for (int t = 0; t <= 5; ++t) {
     const double y = y0 + (y1 - y0) * t / 5.0;
     cv::line(img, {left, py(y)}, {right, py(y)}, grey, 1);
-    cv::putText(img, fmt::format("{:.0f}", y), {area.x + 15, py(y) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-    const double x = x_max * t / 5.0;
-    cv::putText(img, fmt::format("{:.1f}M", x / 1e6), {px(x) - 15, bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+    cv::putText(img, fmt::format("{:.0f}", y), {area.x + 15, py(y) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
                 cv::LINE_AA);
+    const double x = x_max * t / 5.0;
+    cv::putText(img, fmt::format("{:.1f}M", x / 1e6), {px(x) - 15, bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black,
+                1, cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {right, bottom}, black, 1);
-  cv::putText(img, "env steps", {(left + right) / 2 - 35, bottom + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  cv::putText(img, "env steps", {(left + right) / 2 - 35, bottom + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+              cv::LINE_AA);
   if (std::isfinite(baseline)) {
-    for (int x = left; x < right; x += 12) cv::line(img, {x, py(baseline)}, {std::min(x + 6, right), py(baseline)}, black, 2);
-    cv::putText(img, fmt::format("{} {:.1f}", baseline_label, baseline), {right - 170, py(baseline) - 6}, cv::FONT_HERSHEY_SIMPLEX,
-                0.45, black, 1, cv::LINE_AA);
+    for (int x = left; x < right; x += 12)
+      cv::line(img, {x, py(baseline)}, {std::min(x + 6, right), py(baseline)}, black, 2);
+    cv::putText(img, fmt::format("{} {:.1f}", baseline_label, baseline), {right - 170, py(baseline) - 6},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   }
   for (std::size_t s = 0; s < series.size(); ++s) {
-    const auto& v = metric == Metric::kLength ? series[s].length : metric == Metric::kExposure ? series[s].exposure : series[s].success;
+    const auto& v = metric == Metric::kLength     ? series[s].length
+                    : metric == Metric::kExposure ? series[s].exposure
+                                                  : series[s].success;
     const cv::Scalar c = kColours[s % std::size(kColours)];
     for (std::size_t i = 1; i < v.size(); ++i) {
       if (!std::isfinite(v[i - 1]) || !std::isfinite(v[i])) continue;
@@ -117,8 +122,8 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, Metri
       cv::line(img, {px(series[s].steps[i - 1]), py(a)}, {px(series[s].steps[i]), py(b)}, c, 2, cv::LINE_AA);
     }
     if (metric == Metric::kSuccess) {
-      cv::putText(img, series[s].label, {left + 10, top + 20 + 18 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5, c, 1,
-                  cv::LINE_AA);
+      cv::putText(img, series[s].label, {left + 10, top + 20 + 18 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  c, 1, cv::LINE_AA);
     }
   }
 }
@@ -127,16 +132,19 @@ int run_plot(const PlotOptions& o) {
   if (o.metrics.empty()) throw std::invalid_argument("plot-curve: --metrics FILE is required");
   if (o.out.empty()) throw std::invalid_argument("plot-curve: --out FILE.png is required");
   if (!o.labels.empty() && o.labels.size() != o.metrics.size()) {
-    throw std::invalid_argument(fmt::format("plot-curve: {} --label for {} --metrics", o.labels.size(), o.metrics.size()));
+    throw std::invalid_argument(
+        fmt::format("plot-curve: {} --label for {} --metrics", o.labels.size(), o.metrics.size()));
   }
   if (!o.offsets.empty() && o.offsets.size() != o.metrics.size()) {
-    throw std::invalid_argument(fmt::format("plot-curve: {} --offset for {} --metrics", o.offsets.size(), o.metrics.size()));
+    throw std::invalid_argument(
+        fmt::format("plot-curve: {} --offset for {} --metrics", o.offsets.size(), o.metrics.size()));
   }
   if (o.smooth < 1) throw std::invalid_argument(fmt::format("plot-curve: --smooth {} must be >= 1", o.smooth));
   std::vector<Series> series;
   double x_max = 1.0, len_max = std::isfinite(o.baseline_steps) ? o.baseline_steps : 0.0;
   for (std::size_t i = 0; i < o.metrics.size(); ++i) {
-    Series s = read_series(o.metrics[i], o.labels.empty() ? o.metrics[i] : o.labels[i], o.offsets.empty() ? 0.0 : o.offsets[i]);
+    Series s = read_series(o.metrics[i], o.labels.empty() ? o.metrics[i] : o.labels[i],
+                           o.offsets.empty() ? 0.0 : o.offsets[i]);
     s.success = moving_average(s.success, o.smooth);
     s.length = moving_average(s.length, o.smooth);
     s.exposure = moving_average(s.exposure, o.smooth);
@@ -148,7 +156,8 @@ int run_plot(const PlotOptions& o) {
   }
   if (len_max <= 0.0) len_max = 400.0;
   cv::Mat img(3 * 330, 900, CV_8UC3, cv::Scalar(255, 255, 255));
-  panel(img, {0, 0, 900, 330}, series, Metric::kSuccess, x_max, 0.0, 100.0, "success rate (%), training episodes", std::nan(""), "");
+  panel(img, {0, 0, 900, 330}, series, Metric::kSuccess, x_max, 0.0, 100.0, "success rate (%), training episodes",
+        std::nan(""), "");
   panel(img, {0, 330, 900, 330}, series, Metric::kExposure, x_max, 0.0, 100.0, "final exposure (%), training episodes",
         std::nan(""), "");
   panel(img, {0, 660, 900, 330}, series, Metric::kLength, x_max, 0.0, 50.0 * std::ceil(len_max / 50.0),
@@ -162,10 +171,12 @@ int run_plot(const PlotOptions& o) {
 
 void add_plot_curve_command(CLI::App& app, CommandTable& table) {
   auto o = std::make_shared<PlotOptions>();
-  CLI::App* cmd = app.add_subcommand("plot-curve", "plot learning curves (success rate, steps to target) from metrics.jsonl");
+  CLI::App* cmd =
+      app.add_subcommand("plot-curve", "plot learning curves (success rate, steps to target) from metrics.jsonl");
   cmd->add_option("--metrics", o->metrics, "a run's metrics.jsonl (repeat for several runs)");
   cmd->add_option("--label", o->labels, "legend label per --metrics");
-  cmd->add_option("--offset", o->offsets, "env steps to add to each run's x axis (one per --metrics: a run started from another's weights)");
+  cmd->add_option("--offset", o->offsets,
+                  "env steps to add to each run's x axis (one per --metrics: a run started from another's weights)");
   cmd->add_option("--baseline-steps", o->baseline_steps, "draw the baseline planner's mean steps to target");
   cmd->add_option("--baseline-label", o->baseline_label, "legend of the baseline line")->capture_default_str();
   cmd->add_option("--smooth", o->smooth, "moving average over this many records")->capture_default_str();

@@ -39,9 +39,11 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   // A resumed run continues with the checkpoint's config; --config and --key=value may still override
   // fields (typically total_env_steps, to extend the budget).
   if (!o.resume.empty()) config = learner::load_policy_checkpoint(o.resume, 1).info.config;
-  if (!o.local) throw std::invalid_argument("train: only --local is implemented here; distributed training is surveyor launch");
+  if (!o.local)
+    throw std::invalid_argument("train: only --local is implemented here; distributed training is surveyor launch");
   if (o.maps.empty()) throw std::invalid_argument("train: --maps FILE is required");
-  if (!o.resume.empty() && !o.init_from.empty()) throw std::invalid_argument("train: --resume and --init-from exclude each other");
+  if (!o.resume.empty() && !o.init_from.empty())
+    throw std::invalid_argument("train: --resume and --init-from exclude each other");
   if (!o.config_file.empty()) table.load_file(o.config_file);
   for (const std::string& extra : cmd.remaining()) {
     if (extra.rfind("--", 0) != 0) throw std::invalid_argument(fmt::format("train: unexpected argument '{}'", extra));
@@ -54,8 +56,8 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   learner::LocalTrainOptions options;
   options.config = config;
   options.maps = std::move(set.maps);
-  options.maps_label = fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(o.maps).filename().string(), set.kind,
-                                   set.seed, options.maps.size());
+  options.maps_label = fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(o.maps).filename().string(),
+                                   set.kind, set.seed, options.maps.size());
   options.run_dir = o.run_dir;
   options.resume_from = o.resume;
   options.init_from = o.init_from;

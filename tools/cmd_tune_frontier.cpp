@@ -8,8 +8,8 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/maps/map_set.hpp"
 #include "common/util/atomic_file.hpp"
@@ -37,12 +37,14 @@ struct TuneOptions {
 };
 
 int run_tune(const TuneOptions& o) {
-  if (!(o.target > 0.0 && o.target <= 1.0)) throw std::invalid_argument(fmt::format("tune-frontier: --target {} is outside (0, 1]", o.target));
+  if (!(o.target > 0.0 && o.target <= 1.0))
+    throw std::invalid_argument(fmt::format("tune-frontier: --target {} is outside (0, 1]", o.target));
   maps::MapSet set = maps::read_map_set(o.maps);
-  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size()) set.maps.resize(static_cast<std::size_t>(o.limit));
+  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
+    set.maps.resize(static_cast<std::size_t>(o.limit));
   if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", o.maps));
-  spdlog::info("tuning on {} maps of {} (kind {}, seed {}) at target {:.0f}%", set.maps.size(), o.maps, set.kind, set.seed,
-               100 * o.target);
+  spdlog::info("tuning on {} maps of {} (kind {}, seed {}) at target {:.0f}%", set.maps.size(), o.maps, set.kind,
+               set.seed, 100 * o.target);
   sim::EnvConfig env;
   env.target_exposure = o.target;
   env.max_steps = o.max_steps;
@@ -88,8 +90,11 @@ int run_tune(const TuneOptions& o) {
     j["target"] = o.target;
     j["best"] = {{"form", best->form}, {"lambda", best->lambda}};
     for (const auto& t : trials) {
-      j["trials"].push_back({{"form", t.form}, {"lambda", t.lambda}, {"success_rate", t.summary.success_rate},
-                             {"mean_steps", t.summary.mean_steps}, {"std_steps", t.summary.std_steps}});
+      j["trials"].push_back({{"form", t.form},
+                             {"lambda", t.lambda},
+                             {"success_rate", t.summary.success_rate},
+                             {"mean_steps", t.summary.mean_steps},
+                             {"std_steps", t.summary.std_steps}});
     }
     write_file_atomically(o.json_out, j.dump(2));
   }

@@ -24,14 +24,14 @@ class CommandTable {
 void register_commands(CLI::App& app, CommandTable& table);
 
 // One per subcommand file.
-void add_maps_command(CLI::App& app, CommandTable& table);  // tools/cmd_maps.cpp
-void add_eval_command(CLI::App& app, CommandTable& table);  // tools/cmd_eval.cpp
+void add_maps_command(CLI::App& app, CommandTable& table);           // tools/cmd_maps.cpp
+void add_eval_command(CLI::App& app, CommandTable& table);           // tools/cmd_eval.cpp
 void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
-void add_train_command(CLI::App& app, CommandTable& table);  // tools/cmd_train.cpp
-void add_plot_curve_command(CLI::App& app, CommandTable& table);  // tools/cmd_plot.cpp
-void add_launch_command(CLI::App& app, CommandTable& table);  // tools/cmd_launch.cpp
-void add_monitor_command(CLI::App& app, CommandTable& table);  // tools/cmd_monitor.cpp
-void add_predictor_commands(CLI::App& app, CommandTable& table);  // tools/cmd_predictor.cpp
-void add_bench_command(CLI::App& app, CommandTable& table);  // tools/cmd_bench.cpp
+void add_train_command(CLI::App& app, CommandTable& table);          // tools/cmd_train.cpp
+void add_plot_curve_command(CLI::App& app, CommandTable& table);     // tools/cmd_plot.cpp
+void add_launch_command(CLI::App& app, CommandTable& table);         // tools/cmd_launch.cpp
+void add_monitor_command(CLI::App& app, CommandTable& table);        // tools/cmd_monitor.cpp
+void add_predictor_commands(CLI::App& app, CommandTable& table);     // tools/cmd_predictor.cpp
+void add_bench_command(CLI::App& app, CommandTable& table);          // tools/cmd_bench.cpp
 
 }  // namespace surveyor::tools

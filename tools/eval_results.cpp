@@ -29,7 +29,8 @@ MeanStd mean_std(const std::vector<double>& v) {
 
 template <typename T>
 T field(const nlohmann::json& j, const char* name, std::string_view source) {
-  if (!j.is_object() || !j.contains(name)) throw std::runtime_error(fmt::format("{}: missing field '{}'", source, name));
+  if (!j.is_object() || !j.contains(name))
+    throw std::runtime_error(fmt::format("{}: missing field '{}'", source, name));
   try {
     return j.at(name).get<T>();
   } catch (const nlohmann::json::exception&) {
@@ -115,7 +116,8 @@ EvalRun eval_run_from_json(const nlohmann::json& j, std::string_view source) {
     e.success = field<bool>(episodes[i], "success", where);
     e.final_exposure = field<double>(episodes[i], "final_exposure", where);
     if (episodes[i].contains("fallback_moves")) e.fallback_moves = field<int>(episodes[i], "fallback_moves", where);
-    if (episodes[i].contains("exposure_curve")) e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
+    if (episodes[i].contains("exposure_curve"))
+      e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
     run.episodes.push_back(std::move(e));
   }
   return run;
@@ -143,7 +145,8 @@ std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
       if (r->planner == "frontier") base = r;
     }
     if (base == nullptr) {
-      throw std::runtime_error(fmt::format("compare: no 'frontier' run for map set {} at target {}", std::get<0>(key), std::get<1>(key)));
+      throw std::runtime_error(
+          fmt::format("compare: no 'frontier' run for map set {} at target {}", std::get<0>(key), std::get<1>(key)));
     }
     // Maps on which every run of the group succeeded.
     std::map<std::string, int> success_count;
@@ -156,8 +159,9 @@ std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
         if (e.success) ++success_count[e.map_id];
       }
       if (maps != base_maps) {
-        throw std::runtime_error(fmt::format("compare: run '{}' covers other maps than the frontier run ({} vs {} maps)",
-                                             r->planner, maps.size(), base_maps.size()));
+        throw std::runtime_error(
+            fmt::format("compare: run '{}' covers other maps than the frontier run ({} vs {} maps)", r->planner,
+                        maps.size(), base_maps.size()));
       }
     }
     std::map<std::string, int> base_steps;
@@ -181,18 +185,23 @@ std::string format_compare_table(const std::vector<CompareRow>& rows) {
   std::string out = fmt::format("{:<28} {:>7} {:<16} {:>6} {:>22} {:>9}\n", "map set", "target", "planner", "maps",
                                 "reduction mean (std)", "[success]");
   for (const auto& r : rows) {
-    const std::string reduction = r.baseline ? std::string("baseline") : fmt::format("{:.2f}% ({:.2f}%)", 100 * r.mean_reduction, 100 * r.std_reduction);
-    out += fmt::format("{:<28} {:>6.0f}% {:<16} {:>6} {:>22} {:>8.0f}%\n", r.map_set, 100 * r.target, r.planner, r.common_maps,
-                       reduction, 100 * r.success_rate);
+    const std::string reduction = r.baseline
+                                      ? std::string("baseline")
+                                      : fmt::format("{:.2f}% ({:.2f}%)", 100 * r.mean_reduction, 100 * r.std_reduction);
+    out += fmt::format("{:<28} {:>6.0f}% {:<16} {:>6} {:>22} {:>8.0f}%\n", r.map_set, 100 * r.target, r.planner,
+                       r.common_maps, reduction, 100 * r.success_rate);
   }
   return out;
 }
 
 std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
-  const std::string fallback = s.fallback_share > 0.0 ? fmt::format("  fallback {:.1f}% of moves", 100 * s.fallback_share) : "";
-  return fmt::format("{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  decision {:.3f} ms/step",
-                     run.planner, 100 * run.target, s.maps, 100 * s.success_rate, s.mean_steps, s.std_steps,
-                     100 * s.mean_final_exposure, s.mean_decision_ms) +
+  const std::string fallback =
+      s.fallback_share > 0.0 ? fmt::format("  fallback {:.1f}% of moves", 100 * s.fallback_share) : "";
+  return fmt::format(
+             "{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  "
+             "decision {:.3f} ms/step",
+             run.planner, 100 * run.target, s.maps, 100 * s.success_rate, s.mean_steps, s.std_steps,
+             100 * s.mean_final_exposure, s.mean_decision_ms) +
          fallback;
 }
 

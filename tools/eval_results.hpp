@@ -12,9 +12,9 @@
 namespace surveyor::tools {
 
 struct EvalRun {
-  std::string planner;   // stable name: frontier, nearest, ppo, frontier+pred, ppo+pred
+  std::string planner;         // stable name: frontier, nearest, ppo, frontier+pred, ppo+pred
   std::string planner_detail;  // e.g. the cost-utility form and lambda, or the checkpoint
-  std::string map_set;   // the map-set file the maps came from
+  std::string map_set;         // the map-set file the maps came from
   double target = 0.98;
   int max_steps = 400;
   std::vector<planning::EpisodeRecord> episodes;
@@ -46,7 +46,7 @@ struct CompareRow {
   int common_maps = 0;          // maps on which every run of the group succeeded
   double mean_reduction = 0.0;  // mean over those maps of 1 - steps / baseline_steps
   double std_reduction = 0.0;
-  double success_rate = 0.0;    // over all maps of the run
+  double success_rate = 0.0;  // over all maps of the run
   bool baseline = false;
 };
 

@@ -15,7 +15,8 @@ namespace surveyor::tools {
 using PlannerFactory = std::function<std::unique_ptr<planning::Planner>()>;
 
 // `label` names the work in the progress lines, printed to stderr every few seconds; empty = silent.
-[[nodiscard]] std::vector<planning::EpisodeRecord> run_on_maps(const PlannerFactory& factory, const std::vector<Map>& maps,
+[[nodiscard]] std::vector<planning::EpisodeRecord> run_on_maps(const PlannerFactory& factory,
+                                                               const std::vector<Map>& maps,
                                                                const sim::EnvConfig& config, int threads,
                                                                const std::string& label);
 

@@ -1,8 +1,8 @@
 // surveyor: the command-line front end (maps, eval, train, ...). Each subcommand lives in its own file
 // and registers itself here; main only parses, dispatches and turns exceptions into a non-zero exit.
-#include <CLI/CLI.hpp>
 #include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "tools/commands.hpp"
 

@@ -48,7 +48,8 @@ void write_path_figure(const Map& map, const planning::EpisodeRecord& episode, c
   for (int y = 0; y < map.height; ++y) {
     for (int x = 0; x < map.width; ++x) {
       const auto i = static_cast<std::size_t>(map.index(x, y));
-      if (i < episode.final_knowledge.size() && map.is_building(x, y) && episode.final_knowledge[i] == sim::kUnknownValue) {
+      if (i < episode.final_knowledge.size() && map.is_building(x, y) &&
+          episode.final_knowledge[i] == sim::kUnknownValue) {
         maps::fill_cell(img, Cell{x, y}, scale, map.is_obstacle(x, y) ? Rgb{150, 140, 60} : Rgb{250, 240, 170});
       }
     }

@@ -12,7 +12,8 @@ namespace surveyor::tools {
 void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--planner", options.name, "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint)")
       ->capture_default_str();
-  cmd.add_option("--checkpoint", options.checkpoint, "ppo: policy checkpoint (.safetensors); it carries its own settings");
+  cmd.add_option("--checkpoint", options.checkpoint,
+                 "ppo: policy checkpoint (.safetensors); it carries its own settings");
   cmd.add_flag("--sample", options.sample, "ppo: sample moves from the policy instead of taking the most probable");
   cmd.add_option("--seed", options.seed, "ppo: sampling seed")->capture_default_str();
   cmd.add_option("--fallback-after", options.fallback_after,
@@ -20,12 +21,15 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
       ->capture_default_str();
   cmd.add_option("--lambda", options.frontier.lambda, "cost weight of the cost-utility frontier planner")
       ->capture_default_str();
-  cmd.add_option("--form", options.form, "cost-utility form: linear (u - lambda*d), exp (u * exp(-lambda*d)), rate (u / (d + lambda))")
+  cmd.add_option("--form", options.form,
+                 "cost-utility form: linear (u - lambda*d), exp (u * exp(-lambda*d)), rate (u / (d + lambda))")
       ->capture_default_str();
-  cmd.add_option("--path-gain-top-k", options.frontier.path_gain_top_k, "re-rank the K best goals by the gain along their path")
+  cmd.add_option("--path-gain-top-k", options.frontier.path_gain_top_k,
+                 "re-rank the K best goals by the gain along their path")
       ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
-  cmd.add_option("--all-cells", options.frontier.all_cells, "score every reachable known free cell, not only frontier cells")
+  cmd.add_option("--all-cells", options.frontier.all_cells,
+                 "score every reachable known free cell, not only frontier cells")
       ->capture_default_str();
 }
 
@@ -42,7 +46,8 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
   }
   if (!(config.lambda >= 0.0)) throw std::invalid_argument(fmt::format("--lambda {} must be >= 0", config.lambda));
   if (options.name != "ppo" && (!options.checkpoint.empty() || options.sample || options.fallback_after != 0)) {
-    throw std::invalid_argument(fmt::format("--checkpoint, --sample and --fallback-after apply to --planner ppo, not '{}'", options.name));
+    throw std::invalid_argument(
+        fmt::format("--checkpoint, --sample and --fallback-after apply to --planner ppo, not '{}'", options.name));
   }
   if (options.name == "frontier") {
     config.mode = planning::FrontierMode::kCostUtility;
@@ -50,7 +55,8 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     config.mode = planning::FrontierMode::kNearest;
   } else if (options.name == "ppo") {
     if (options.checkpoint.empty()) throw std::invalid_argument("--planner ppo needs --checkpoint FILE");
-    if (options.fallback_after < 0) throw std::invalid_argument(fmt::format("--fallback-after {} must be >= 0", options.fallback_after));
+    if (options.fallback_after < 0)
+      throw std::invalid_argument(fmt::format("--fallback-after {} must be >= 0", options.fallback_after));
     config.mode = planning::FrontierMode::kCostUtility;
     const learner::PolicyPlannerOptions ppo{options.sample, options.seed, options.fallback_after, config};
     (void)learner::load_policy_checkpoint(options.checkpoint, 1);  // fail now, naming the file, if it is bad
@@ -61,7 +67,8 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
   } else {
     throw std::invalid_argument(fmt::format("--planner '{}' is not one of: frontier, nearest, ppo", options.name));
   }
-  return [config]() -> std::unique_ptr<planning::Planner> { return std::make_unique<planning::FrontierPlanner>(config); };
+  return
+      [config]() -> std::unique_ptr<planning::Planner> { return std::make_unique<planning::FrontierPlanner>(config); };
 }
 
 }  // namespace surveyor::tools

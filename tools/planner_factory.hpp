@@ -14,13 +14,13 @@
 namespace surveyor::tools {
 
 struct PlannerOptions {
-  std::string name = "frontier";                // planner name
-  planning::FrontierConfig frontier;            // cost-utility settings (defaults: the tuned values)
-  std::string form = "exp";                     // cost-utility form: linear | exp
-  std::string checkpoint;                       // ppo: the policy checkpoint
-  bool sample = false;                          // ppo: sample instead of greedy
-  std::uint64_t seed = 1;                       // ppo: sampling seed
-  int fallback_after = 0;                       // ppo: frontier fallback after this many moves without a new cell
+  std::string name = "frontier";      // planner name
+  planning::FrontierConfig frontier;  // cost-utility settings (defaults: the tuned values)
+  std::string form = "exp";           // cost-utility form: linear | exp
+  std::string checkpoint;             // ppo: the policy checkpoint
+  bool sample = false;                // ppo: sample instead of greedy
+  std::uint64_t seed = 1;             // ppo: sampling seed
+  int fallback_after = 0;             // ppo: frontier fallback after this many moves without a new cell
 };
 
 // Declares --planner, --lambda, --form, --checkpoint, --sample, --seed, --fallback-after on `cmd`.

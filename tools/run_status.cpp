@@ -16,11 +16,13 @@ double eta_seconds(const wire::LearnerStatus& s, std::uint64_t) {
 std::string format_status(const wire::LearnerStatus& s) {
   const double eta = eta_seconds(s);
   return fmt::format(
-      "update {}/{}  env steps {}  {:.0f} steps/s  actors {}  lag {:.2f} [{:.0f}, {:.0f}]  chunks {} dropped {} rejected {}  "
+      "update {}/{}  env steps {}  {:.0f} steps/s  actors {}  lag {:.2f} [{:.0f}, {:.0f}]  chunks {} dropped {} "
+      "rejected {}  "
       "episodes {}  return {:.2f}  success {:.1f}%  kl {:.4f}  clip {:.3f}  ev {:.2f}  eta {}",
       s.update, s.total_updates, s.env_steps, s.steps_per_second, s.actors_alive, s.policy_lag_mean, s.policy_lag_min,
       s.policy_lag_max, s.chunks_accepted, s.chunks_dropped, s.chunks_rejected, s.episodes, s.episode_return_mean,
-      100.0 * s.success_rate, s.approx_kl, s.clipfrac, s.explained_variance, std::isfinite(eta) ? fmt::format("{:.0f}s", eta) : "?");
+      100.0 * s.success_rate, s.approx_kl, s.clipfrac, s.explained_variance,
+      std::isfinite(eta) ? fmt::format("{:.0f}s", eta) : "?");
 }
 
 nlohmann::json status_json(const wire::LearnerStatus& s) {

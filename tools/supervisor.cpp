@@ -25,7 +25,8 @@ void Child::start() {
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
   const int log_fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (log_fd < 0) throw std::runtime_error(fmt::format("{}: cannot open log file: {}", log_.string(), std::strerror(errno)));
+  if (log_fd < 0)
+    throw std::runtime_error(fmt::format("{}: cannot open log file: {}", log_.string(), std::strerror(errno)));
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {

@@ -59,13 +59,15 @@ TEST(WireConversion, WeightsLoadIntoAnotherPolicyExactly) {
   auto a = make_policy(config.ppo, 1);
   config.ppo.seed = 99;
   auto b = make_policy(config.ppo, 1);
-  ASSERT_FALSE(std::equal(a->parameters().values().begin(), a->parameters().values().end(), b->parameters().values().begin()));
+  ASSERT_FALSE(
+      std::equal(a->parameters().values().begin(), a->parameters().values().end(), b->parameters().values().begin()));
   wire::PolicyWeights w;
   weights_to_wire(*a, 7, 6, w);
   EXPECT_EQ(w.params.size(), a->parameters().parameter_count());
   EXPECT_FALSE(wire::validate_weights(w).has_value());
   load_wire_weights(w, *b);
-  EXPECT_TRUE(std::equal(a->parameters().values().begin(), a->parameters().values().end(), b->parameters().values().begin()));
+  EXPECT_TRUE(
+      std::equal(a->parameters().values().begin(), a->parameters().values().end(), b->parameters().values().begin()));
 }
 
 TEST(WireConversion, WeightsOfAnotherArchitectureAreRefusedNamingTheTensor) {
@@ -86,7 +88,7 @@ TEST(ChunkIntake, AcceptsCurrentDropsStaleRejectsFutureAndCountsLag) {
   const Collected c(/*version=*/3);
   ChunkIntake intake(chunk_limits(c.config.ppo), /*max_policy_lag=*/2);
   rl::RolloutChunk out;
-  const wire::TrajectoryChunk w = c.wire_chunk();  // version 3
+  const wire::TrajectoryChunk w = c.wire_chunk();                       // version 3
   EXPECT_EQ(intake.offer(w, 3, out), ChunkIntake::Outcome::kAccepted);  // lag 0
   EXPECT_EQ(out.transitions(), c.chunk.transitions());
   EXPECT_EQ(intake.offer(w, 5, out), ChunkIntake::Outcome::kAccepted);  // lag 2

@@ -83,14 +83,22 @@ class TestRun {
   [[nodiscard]] const learner::RunConfig& config() const { return config_; }
 
   std::unique_ptr<ChildProcess> learner(std::vector<std::string> extra = {}, std::string log = "learner.log") const {
-    std::vector<std::string> argv{bin("surveyor-learner"), "--run", run_, "--run-dir", run_dir().string(),
-                                  "--config", config_file_.string()};
+    std::vector<std::string> argv{bin("surveyor-learner"), "--run", run_, "--run-dir", run_dir().string(), "--config",
+                                  config_file_.string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildProcess>(argv, dir_.file(log));
   }
   std::unique_ptr<ChildProcess> actor(int index, std::vector<std::string> extra = {}) const {
-    std::vector<std::string> argv{bin("surveyor-actor"), "--run", run_, "--maps", maps_.string(), "--config",
-                                  config_file_.string(), "--id", "actor-" + std::to_string(index), "--index",
+    std::vector<std::string> argv{bin("surveyor-actor"),
+                                  "--run",
+                                  run_,
+                                  "--maps",
+                                  maps_.string(),
+                                  "--config",
+                                  config_file_.string(),
+                                  "--id",
+                                  "actor-" + std::to_string(index),
+                                  "--index",
                                   std::to_string(index)};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildProcess>(argv, dir_.file("actor-" + std::to_string(index) + ".log"));

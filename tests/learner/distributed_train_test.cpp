@@ -2,8 +2,8 @@
 // DDS, late joiners, dead actors, stale and malformed chunks, run isolation, actors outliving no learner,
 // and resume after a SIGKILL with exactly continued counters.
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <thread>
@@ -96,11 +96,13 @@ TEST(DistributedTraining, LateActorGetsTheLatestWeightsAndAKilledActorIsNoticed)
   ASSERT_TRUE(watch.wait_for_actor(
       [&](const wire::ActorStatus& s) { return s.actor_id == "actor-1" && s.policy_version >= version_at_join; }, 30s))
       << a1->log();
-  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 2; }, 30s)) << learner->log();
+  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 2; }, 30s))
+      << learner->log();
   // SIGKILL one: the learner notices within the liveliness lease and keeps training on the other.
   a0->kill(SIGKILL);
   const auto killed_at = std::chrono::steady_clock::now();
-  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 1; }, 15s)) << learner->log();
+  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 1; }, 15s))
+      << learner->log();
   EXPECT_LT(std::chrono::steady_clock::now() - killed_at, 6s);
   const std::uint64_t update_after_kill = watch.latest().update;
   ASSERT_TRUE(watch.wait_until([&](const wire::LearnerStatus& s) { return s.update >= update_after_kill + 3; }, 60s))
@@ -149,7 +151,8 @@ TEST(DistributedTraining, StaleAndMalformedChunksAreCountedAndTheLearnerGoesOn) 
       20s))
       << learner->log();
   const std::uint64_t update = watch.latest().update;
-  ASSERT_TRUE(watch.wait_until([&](const wire::LearnerStatus& s) { return s.update >= update + 2; }, 60s)) << learner->log();
+  ASSERT_TRUE(watch.wait_until([&](const wire::LearnerStatus& s) { return s.update >= update + 2; }, 60s))
+      << learner->log();
   EXPECT_TRUE(learner->running());
   const std::string log = learner->log();
   for (const char* reason : {"non_finite", "wrong_length", "future_policy", "oversized"}) {
@@ -168,7 +171,8 @@ TEST(DistributedTraining, TwoRunsOnOneMachineDoNotExchangeSamples) {
   auto learner_a = a.learner();  // no actors in run A
   auto learner_b = b.learner();
   auto actor_b = b.actor(0);
-  ASSERT_TRUE(watch_b.wait_until([](const wire::LearnerStatus& s) { return s.update >= 3 && s.actors_alive == 1; }, 60s))
+  ASSERT_TRUE(
+      watch_b.wait_until([](const wire::LearnerStatus& s) { return s.update >= 3 && s.actors_alive == 1; }, 60s))
       << learner_b->log();
   ASSERT_TRUE(watch_a.wait_until([](const wire::LearnerStatus&) { return true; }, 10s)) << learner_a->log();
   EXPECT_EQ(watch_a.latest().chunks_accepted, 0U);
@@ -209,7 +213,8 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
   ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.update >= 2 && s.actors_alive == 2; }, 60s))
       << learner->log();
   a1->kill(SIGKILL);
-  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 1; }, 15s)) << learner->log();
+  ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 1; }, 15s))
+      << learner->log();
   const std::uint64_t u = watch.latest().update;
   ASSERT_TRUE(watch.wait_until([&](const wire::LearnerStatus& s) { return s.update >= u + 2; }, 60s)) << learner->log();
   EXPECT_EQ(watch.latest().actors_alive, 1U);
@@ -217,7 +222,8 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
   EXPECT_LE(watch.latest().policy_lag_max, 2.0F);
   a1 = run.actor(1);  // restarted: rejoins on the current weights
   const std::uint64_t v = watch.latest().policy_version;
-  ASSERT_TRUE(watch.wait_for_actor([&](const wire::ActorStatus& s) { return s.actor_id == "actor-1" && s.policy_version >= v; }, 30s));
+  ASSERT_TRUE(watch.wait_for_actor(
+      [&](const wire::ActorStatus& s) { return s.actor_id == "actor-1" && s.policy_version >= v; }, 30s));
   ASSERT_TRUE(watch.wait_until([](const wire::LearnerStatus& s) { return s.actors_alive == 2 && s.update >= 7; }, 60s))
       << learner->log();
 
@@ -231,7 +237,8 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
     for (const auto& e : std::filesystem::directory_iterator(run.run_dir() / "checkpoints")) {
       const std::string name = e.path().filename().string();
       const bool killed_write = name.starts_with(".update_") && name.ends_with(".tmp." + std::to_string(killed_pid));
-      if (temporary ? killed_write : (name.starts_with("update_") && name.ends_with(".safetensors"))) out.push_back(e.path());
+      if (temporary ? killed_write : (name.starts_with("update_") && name.ends_with(".safetensors")))
+        out.push_back(e.path());
     }
     return out;
   };
@@ -245,11 +252,14 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
 
   auto resumed = run.learner({"--resume"}, "learner-resumed.log");
   ASSERT_TRUE(watch.wait_until(
-      [&](const wire::LearnerStatus& s) { return s.update >= static_cast<std::uint64_t>(saved.updates) + 3 && s.actors_alive >= 1; },
+      [&](const wire::LearnerStatus& s) {
+        return s.update >= static_cast<std::uint64_t>(saved.updates) + 3 && s.actors_alive >= 1;
+      },
       90s))
       << resumed->log();
   EXPECT_NE(resumed->log().find("resumed"), std::string::npos) << resumed->log();
-  EXPECT_TRUE(checkpoint_files(true).empty()) << "the resumed learner removes the killed one's unfinished write\n" << resumed->log();
+  EXPECT_TRUE(checkpoint_files(true).empty()) << "the resumed learner removes the killed one's unfinished write\n"
+                                              << resumed->log();
   // The resumed learner starts from the checkpoint's counters, and its first update continues them exactly.
   EXPECT_NE(resumed->log().find(fmt::format("at update {} ({} env steps, weights v{})", saved.updates, saved.env_steps,
                                             saved.policy_version)),
@@ -293,9 +303,10 @@ TEST(DistributedTraining, SigtermCheckpointsAndExitsZero) {
 TEST(DistributedTraining, MultiHostOverVethWithClusterXml) {
   testing::TempDir dir;
   const auto maps = testing::write_test_maps(dir);
-  const std::string cmd = std::string("bash '") + SURVEYOR_TEST_SOURCE_DIR + "/tests/learner/multihost_netns_test.sh' '" +
-                          SURVEYOR_TEST_BIN_DIR + "' '" + SURVEYOR_TEST_SOURCE_DIR + "' '" + maps.string() + "' > '" +
-                          dir.file("netns.log").string() + "' 2>&1";
+  const std::string cmd = std::string("bash '") + SURVEYOR_TEST_SOURCE_DIR +
+                          "/tests/learner/multihost_netns_test.sh' '" + SURVEYOR_TEST_BIN_DIR + "' '" +
+                          SURVEYOR_TEST_SOURCE_DIR + "' '" + maps.string() + "' > '" + dir.file("netns.log").string() +
+                          "' 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string log = read_file(dir.file("netns.log"));
   if (WIFEXITED(status) && WEXITSTATUS(status) == 77) GTEST_SKIP() << log;
@@ -317,10 +328,11 @@ TEST(DistributedCli, BadInputFailsNamingTheFileOrField) {
   expect_failure(run.learner({"--config", dir.file("nope.yaml").string()}, "l3.log"), "nope.yaml");
   const auto garbage = dir.write("garbage.safetensors", "this is not a checkpoint");
   expect_failure(run.learner({"--resume-from", garbage.string()}, "l4.log"), "garbage.safetensors");
-  expect_failure(std::make_unique<ChildProcess>(std::vector<std::string>{testing::bin("surveyor-actor"), "--run", run.run(),
-                                                                         "--maps", dir.file("missing.mapset").string()},
-                                                dir.file("a1.log")),
-                 "missing.mapset");
+  expect_failure(
+      std::make_unique<ChildProcess>(std::vector<std::string>{testing::bin("surveyor-actor"), "--run", run.run(),
+                                                              "--maps", dir.file("missing.mapset").string()},
+                                     dir.file("a1.log")),
+      "missing.mapset");
   expect_failure(run.actor(0, {"--actor_threads=0"}), "actor_threads");
 }
 

@@ -28,8 +28,9 @@ PpoConfig tiny() {
 
 TEST(Imitation, DemonstrationsAreSeededAndHaveDiscountedReturns) {
   const PpoConfig c = tiny();
-  const std::vector<Map> maps{testing::map_from_ascii({"            ", " S.....#... ", " ...#...... ", " ......#... ", "            "}),
-                              testing::empty_room(14, 9)};
+  const std::vector<Map> maps{
+      testing::map_from_ascii({"            ", " S.....#... ", " ...#...... ", " ......#... ", "            "}),
+      testing::empty_room(14, 9)};
   const Demonstrations a = collect_demonstrations(c, maps, 5);
   const Demonstrations b = collect_demonstrations(c, maps, 5);
   ASSERT_EQ(a.size(), 240U);

@@ -17,7 +17,9 @@ using testing::TempDir;
 
 std::string make_set(const TempDir& dir, int count) {
   const std::string set = dir.file("d2.maps").string();
-  EXPECT_EQ(run_surveyor(dir, "maps generate --kind d2 --count " + std::to_string(count) + " --seed 1000 --out " + set).exit_code, 0);
+  EXPECT_EQ(run_surveyor(dir, "maps generate --kind d2 --count " + std::to_string(count) + " --seed 1000 --out " + set)
+                .exit_code,
+            0);
   return set;
 }
 
@@ -25,8 +27,9 @@ TEST(EvalCli, RunsPlannersWritesJsonAndPathsAndCompares) {
   TempDir dir;
   const std::string set = make_set(dir, 3);
   for (const std::string planner : {"frontier", "nearest"}) {
-    const auto r = run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --target 0.85 --json " +
-                                         dir.file(planner + ".json").string() + " --paths " + dir.file("paths").string());
+    const auto r =
+        run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --target 0.85 --json " +
+                              dir.file(planner + ".json").string() + " --paths " + dir.file("paths").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("success"), std::string::npos);
   }
@@ -34,7 +37,8 @@ TEST(EvalCli, RunsPlannersWritesJsonAndPathsAndCompares) {
   EXPECT_EQ(j.at("episodes").size(), 3U);
   EXPECT_TRUE(j.at("episodes")[0].contains("exposure_curve"));
   EXPECT_TRUE(std::filesystem::exists(dir.file("paths/0000_frontier.png")));
-  const auto cmp = run_surveyor(dir, "eval --compare " + dir.file("frontier.json").string() + " " + dir.file("nearest.json").string());
+  const auto cmp = run_surveyor(
+      dir, "eval --compare " + dir.file("frontier.json").string() + " " + dir.file("nearest.json").string());
   ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
   EXPECT_NE(cmp.output.find("baseline"), std::string::npos) << cmp.output;
 }
@@ -58,12 +62,15 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   TempDir dir;
   const std::string set = make_set(dir, 4);
   const std::string run = dir.file("run").string();
-  const std::string small = " --num_envs=2 --num_steps=16 --num_minibatches=2 --update_epochs=1 --obs_window=64 --obs_output=64"
-                            " --total_env_steps=320 --threads=1 --checkpoint_every=2";
-  auto r = run_surveyor(dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run + " --stop-after-updates 3" + small);
+  const std::string small =
+      " --num_envs=2 --num_steps=16 --num_minibatches=2 --update_epochs=1 --obs_window=64 --obs_output=64"
+      " --total_env_steps=320 --threads=1 --checkpoint_every=2";
+  auto r = run_surveyor(
+      dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run + " --stop-after-updates 3" + small);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("run/checkpoints/latest.safetensors")));
-  r = run_surveyor(dir, "train --local --maps " + set + " --run-dir " + run + " --resume " + run + "/checkpoints/latest.safetensors" + small);
+  r = run_surveyor(dir, "train --local --maps " + set + " --run-dir " + run + " --resume " + run +
+                            "/checkpoints/latest.safetensors" + small);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("resumed"), std::string::npos) << r.output;
   // 3 updates, then the remaining 7 of 320 / 32 = 10: one metrics record per update.
@@ -77,26 +84,36 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --target 0.85 --max-steps 50");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("ppo (greedy)"), std::string::npos) << r.output;
-  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --sample --fallback-after 5 --max-steps 50");
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt +
+                            " --sample --fallback-after 5 --max-steps 50");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("frontier fallback"), std::string::npos) << r.output;
-  r = run_surveyor(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label run --offset 1000 --baseline-steps 100 --out " +
+  r = run_surveyor(dir, "plot-curve --metrics " + run +
+                            "/metrics.jsonl --label run --offset 1000 --baseline-steps 100 --out " +
                             dir.file("c.png").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("c.png")));
   expect_cli_failure(dir, "eval --maps " + set + " --planner ppo", "needs --checkpoint");
-  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + dir.write("junk.st", "junk").string(), "junk.st");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + dir.write("junk.st", "junk").string(),
+                     "junk.st");
   expect_cli_failure(dir, "eval --maps " + set + " --planner frontier --checkpoint " + ckpt, "apply to --planner ppo");
-  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --fallback-after -2", "--fallback-after -2");
-  expect_cli_failure(dir, "plot-curve --metrics " + dir.file("none.jsonl").string() + " --out " + dir.file("x.png").string(), "none.jsonl");
-  expect_cli_failure(dir, "plot-curve --metrics " + dir.write("bad.jsonl", "{\"global_step\": 1}\n").string() + " --out x.png",
-                     "bad.jsonl line 1");
-  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label a --label b --out x.png", "2 --label for 1");
-  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --offset 1 --offset 2 --out x.png", "2 --offset for 1");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt + " --fallback-after -2",
+                     "--fallback-after -2");
+  expect_cli_failure(dir,
+                     "plot-curve --metrics " + dir.file("none.jsonl").string() + " --out " + dir.file("x.png").string(),
+                     "none.jsonl");
+  expect_cli_failure(
+      dir, "plot-curve --metrics " + dir.write("bad.jsonl", "{\"global_step\": 1}\n").string() + " --out x.png",
+      "bad.jsonl line 1");
+  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --label a --label b --out x.png",
+                     "2 --label for 1");
+  expect_cli_failure(dir, "plot-curve --metrics " + run + "/metrics.jsonl --offset 1 --offset 2 --out x.png",
+                     "2 --offset for 1");
   expect_cli_failure(dir, "train --local --maps " + set + " --learning_rate=fast", "learning_rate");
   expect_cli_failure(dir, "train --local --maps " + set + " --no_such_field=1", "no_such_field");
   expect_cli_failure(dir, "train --local --maps " + set + " --target 2", "target_exposure");
-  expect_cli_failure(dir, "train --local --maps " + set + " --resume " + dir.write("junk.safetensors", "junk").string(), "junk.safetensors");
+  expect_cli_failure(dir, "train --local --maps " + set + " --resume " + dir.write("junk.safetensors", "junk").string(),
+                     "junk.safetensors");
 }
 
 }  // namespace

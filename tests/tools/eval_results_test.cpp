@@ -42,7 +42,8 @@ TEST(EvalResults, FallbackShareIsOverAllMovesAndRoundTrips) {
   run.episodes[1].fallback_moves = 180;
   const EvalSummary s = summarize(run);
   EXPECT_DOUBLE_EQ(s.fallback_share, 200.0 / 400.0);
-  EXPECT_NE(format_summary_line(run, s).find("fallback 50.0% of moves"), std::string::npos) << format_summary_line(run, s);
+  EXPECT_NE(format_summary_line(run, s).find("fallback 50.0% of moves"), std::string::npos)
+      << format_summary_line(run, s);
   const EvalRun back = eval_run_from_json(to_json(run), "x.json");
   EXPECT_EQ(back.episodes[1].fallback_moves, 180);
 }

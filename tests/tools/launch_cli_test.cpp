@@ -61,9 +61,9 @@ struct LaunchRun {
   }
   std::unique_ptr<ChildProcess> launch(int actors, const std::string& log = "launch.log") {
     return std::make_unique<ChildProcess>(
-        std::vector<std::string>{testing::bin("surveyor"), "launch", "--actors", std::to_string(actors), "--run", run, "--run-dir",
-                                 dir.file("run").string(), "--config", config.string(), "--maps", maps.string(), "--progress-every",
-                                 "0.5"},
+        std::vector<std::string>{testing::bin("surveyor"), "launch", "--actors", std::to_string(actors), "--run", run,
+                                 "--run-dir", dir.file("run").string(), "--config", config.string(), "--maps",
+                                 maps.string(), "--progress-every", "0.5"},
         dir.file(log));
   }
 };
@@ -105,7 +105,8 @@ TEST(Launch, RestartsAKilledActorAndLeavesNoOrphansOnSigterm) {
   for (pid_t p : processes_mentioning(r.run)) {
     std::ifstream in("/proc/" + std::to_string(p) + "/cmdline");
     std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (cmdline.find("surveyor-actor") != std::string::npos && cmdline.find("actor-1") != std::string::npos) actor1.push_back(p);
+    if (cmdline.find("surveyor-actor") != std::string::npos && cmdline.find("actor-1") != std::string::npos)
+      actor1.push_back(p);
   }
   ASSERT_EQ(actor1.size(), 1U) << launch->log();
   ::kill(actor1[0], SIGKILL);
@@ -123,11 +124,13 @@ TEST(Launch, RestartsAKilledActorAndLeavesNoOrphansOnSigterm) {
 TEST(Launch, ChildrenDieWithASigkilledLauncher) {
   LaunchRun r(100000);
   auto launch = r.launch(1);
-  ASSERT_TRUE(wait_for_file_text(r.dir.file("run") / "logs" / "learner.log", "[learner] update 1/", 90s)) << launch->log();
+  ASSERT_TRUE(wait_for_file_text(r.dir.file("run") / "logs" / "learner.log", "[learner] update 1/", 90s))
+      << launch->log();
   launch->kill(SIGKILL);  // no chance to clean up: PR_SET_PDEATHSIG does it
   ASSERT_TRUE(launch->wait_for_exit(10s).has_value());
   const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (!processes_mentioning(r.run).empty() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(100ms);
+  while (!processes_mentioning(r.run).empty() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(100ms);
   EXPECT_TRUE(processes_mentioning(r.run).empty());
 }
 
@@ -143,8 +146,10 @@ TEST(Launch, BadInputFailsNamingTheFileOrOption) {
     EXPECT_NE(p.log().find(needle), std::string::npos) << needle << "\n" << p.log();
   };
   fails_with({"launch", "--actors", "0", "--run-dir", dir.file("x").string()}, "--actors");
-  fails_with({"launch", "--maps", dir.file("missing.mapset").string(), "--run-dir", dir.file("x").string()}, "missing.mapset");
-  fails_with({"launch", "--config", dir.file("missing.yaml").string(), "--run-dir", dir.file("x").string()}, "missing.yaml");
+  fails_with({"launch", "--maps", dir.file("missing.mapset").string(), "--run-dir", dir.file("x").string()},
+             "missing.mapset");
+  fails_with({"launch", "--config", dir.file("missing.yaml").string(), "--run-dir", dir.file("x").string()},
+             "missing.yaml");
   fails_with({"launch", "--num_steps=0", "--run-dir", dir.file("x").string()}, "num_steps");
   fails_with({"launch", "--run", "bad*name", "--run-dir", dir.file("x").string()}, "bad*name");
   fails_with({"monitor", "--run", r.run, "--timeout", "1"}, "no learner status");
