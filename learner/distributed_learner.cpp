@@ -24,6 +24,7 @@
 #include "learner/checkpoint.hpp"
 #include "learner/chunk_intake.hpp"
 #include "learner/metrics_log.hpp"
+#include "learner/policy_start.hpp"
 #include "learner/ppo_learner.hpp"
 #include "learner/wire_conversion.hpp"
 
@@ -142,13 +143,6 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     counters = loaded.info.counters;
     spdlog::info("resumed {} at update {} ({} env steps, weights v{})", options.resume_from.string(), counters.updates,
                  counters.env_steps, counters.policy_version);
-  } else {
-    policy = make_policy(config, config.threads);
-  }
-  PpoLearner learner(config, *policy, config.seed);
-  if (saved_optimizer) {
-    learner.restore_optimizer(*saved_optimizer);
-    learner.rng().set_state(counters.shuffle_rng);
   }
 
   // DDS: the participant first, so it is deleted last.
@@ -170,6 +164,20 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     std::optional<dds::Reader<wire::TrajectoryTopic>>& reader;
     ~DeleteFirst() { reader.reset(); }
   } delete_first{chunk_reader};
+
+  // A fresh run starts as train_local's does (init_from, the imitation warm start or the random init). It
+  // runs after the DDS entities exist: an imitation warm start takes minutes, and actors that see the
+  // weights writer wait for the first weights instead of timing out on a learner that seems gone.
+  if (!policy) {
+    StartedPolicy started = start_policy(config, options.init_from, options.maps, checkpoint_dir, options.maps_label);
+    policy = std::move(started.policy);
+    counters.demonstration_steps = started.demonstration_steps;
+  }
+  PpoLearner learner(config, *policy, config.seed);
+  if (saved_optimizer) {
+    learner.restore_optimizer(*saved_optimizer);
+    learner.rng().set_state(counters.shuffle_rng);
+  }
 
   wire::PolicyWeights weights;
   auto publish_weights = [&] {

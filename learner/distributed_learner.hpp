@@ -13,7 +13,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "common/grid/map.hpp"
 #include "learner/distributed_config.hpp"
 
 namespace surveyor::learner {
@@ -23,6 +25,8 @@ struct DistributedLearnerOptions {
   std::string run;                                // the DDS partition: only actors of this run are heard
   std::filesystem::path run_dir;                  // metrics.jsonl, distributed.jsonl, checkpoints/
   std::filesystem::path resume_from;              // a checkpoint to continue from (empty: start fresh)
+  std::filesystem::path init_from;                // a fresh start from this policy's weights (policy_start.hpp)
+  std::vector<Map> maps;                          // training maps, for the imitation warm start (bc_steps > 0)
   std::string maps_label = "distributed actors";  // stored in checkpoints
   std::int64_t stop_after_updates = -1;           // stop (with a checkpoint) after this many updates; -1 = the budget
   const std::atomic<bool>* stop = nullptr;        // set from a signal handler: checkpoint and return

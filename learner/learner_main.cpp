@@ -1,5 +1,9 @@
 // surveyor-learner: the distributed PPO learner (learner/distributed_learner.hpp).
-//   surveyor-learner --run NAME [--run-dir DIR] [--config FILE] [--resume | --resume-from FILE] [--key=value ...]
+//   surveyor-learner --run NAME [--run-dir DIR] [--config FILE] [--resume | --resume-from FILE]
+//                    [--init-from FILE] [--maps FILE] [--key=value ...]
+// A fresh run starts as `train --local` does (learner/policy_start.hpp): from --init-from's weights, else with
+// the imitation warm start on --maps when bc_steps > 0. With --resume, a checkpoint of the run wins over
+// --init-from (so `launch` can restart a crashed learner with --resume whatever it started from).
 // Needs CYCLONEDDS_URI (deploy/cyclonedds/loopback.xml on one machine). SIGINT/SIGTERM: checkpoint, exit 0.
 #include <filesystem>
 #include <string>
@@ -10,6 +14,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "common/maps/map_set.hpp"
 #include "learner/distributed_learner.hpp"
 #include "learner/stop_signal.hpp"
 
@@ -21,6 +26,8 @@ int main(int argc, char** argv) {
   std::string run_dir;
   std::string config_file;
   std::string resume_from;
+  std::string init_from;
+  std::string maps_file;
   std::string maps_label = "distributed actors";
   bool resume = false;
   bool help_config = false;
@@ -31,6 +38,8 @@ int main(int argc, char** argv) {
       ->take_last();
   app.add_flag("--resume", resume, "continue from the latest checkpoint in <run-dir>/checkpoints");
   app.add_option("--resume-from", resume_from, "continue from this checkpoint file");
+  app.add_option("--init-from", init_from, "a fresh run starts from this policy checkpoint's weights");
+  app.add_option("--maps", maps_file, "training map set, for the imitation warm start (needed when bc_steps > 0)");
   app.add_option("--maps-label", maps_label, "what the actors train on (stored in checkpoints)");
   app.add_option("--stop-after-updates", stop_after, "stop (with a checkpoint) after this many updates");
   app.add_flag("--help-config", help_config, "list every config field with its default");
@@ -54,6 +63,14 @@ int main(int argc, char** argv) {
     o.run_dir = run_dir.empty() ? std::filesystem::path("runs") / run : std::filesystem::path(run_dir);
     o.maps_label = maps_label;
     o.stop_after_updates = stop_after;
+    if (!resume_from.empty() && !init_from.empty())
+      throw std::runtime_error("--resume-from and --init-from exclude each other");
+    if (!init_from.empty() && !std::filesystem::exists(init_from))
+      throw std::runtime_error(fmt::format("{}: no such checkpoint (--init-from)", init_from));
+    if (!maps_file.empty()) {
+      o.maps = maps::read_map_set(maps_file).maps;  // throws naming the file
+      if (o.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", maps_file));
+    }
     if (!resume_from.empty()) {
       if (!std::filesystem::exists(resume_from))
         throw std::runtime_error(fmt::format("{}: no such checkpoint", resume_from));
@@ -63,6 +80,16 @@ int main(int argc, char** argv) {
       if (o.resume_from.empty()) {
         spdlog::warn("--resume: no checkpoint in {}; starting fresh", (o.run_dir / "checkpoints").string());
       }
+    }
+    if (o.resume_from.empty()) {
+      o.init_from = init_from;
+      if (o.config.ppo.bc_steps > 0 && init_from.empty() && o.maps.empty()) {
+        throw std::runtime_error(fmt::format(
+            "bc_steps {}: the imitation warm start runs in the learner and needs --maps FILE (or set bc_steps: 0)",
+            o.config.ppo.bc_steps));
+      }
+    } else if (!init_from.empty()) {
+      spdlog::info("--init-from {} ignored: resuming {}", init_from, o.resume_from.string());
     }
     learner::install_stop_handlers();
     o.stop = &learner::stop_flag();

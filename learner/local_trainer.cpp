@@ -12,8 +12,8 @@
 
 #include "common/rl/rollout_worker.hpp"
 #include "learner/checkpoint.hpp"
-#include "learner/imitation.hpp"
 #include "learner/metrics_log.hpp"
+#include "learner/policy_start.hpp"
 #include "learner/ppo_learner.hpp"
 
 namespace surveyor::learner {
@@ -42,32 +42,10 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     spdlog::info("resumed {} at update {} ({} env steps)", options.resume_from.string(), counters.updates,
                  counters.env_steps);
   } else {
-    policy = make_policy(config, config.threads);
-    if (!options.init_from.empty()) {
-      const LoadedPolicy source = load_policy_checkpoint(options.init_from, 1);
-      warm_start_policy(*policy, *source.policy);
-      spdlog::info("initialised from the weights of {} ({} env steps; imitation warm start skipped)",
-                   options.init_from.string(), source.info.counters.env_steps);
-    } else if (config.bc_steps > 0) {
-      spdlog::info("imitation warm start: {} env steps of frontier-planner demonstrations, {} epochs", config.bc_steps,
-                   config.bc_epochs);
-      Demonstrations demos = collect_demonstrations(config, options.maps, config.seed ^ 0xDE305ULL);
-      ImitationMetrics im = train_imitation(config, demos, *policy, config.seed);
-      for (int round = 1; round <= config.bc_dagger_rounds; ++round) {
-        const std::uint64_t dagger_seed = config.seed ^ (std::uint64_t{0xDA66E7} + static_cast<std::uint64_t>(round));
-        append(demos, collect_demonstrations(config, options.maps, dagger_seed, policy.get()));
-        spdlog::info("DAgger round {}/{}: refitting on {} labelled states", round, config.bc_dagger_rounds,
-                     demos.size());
-        im = train_imitation(config, demos, *policy, config.seed + static_cast<std::uint64_t>(round));
-      }
-      counters.demonstration_steps = static_cast<std::int64_t>(demos.size());
-      // The cloned policy alone, for comparison with what PPO makes of it (eval --planner ppo).
-      save_policy_checkpoint(options.run_dir / "checkpoints" / "imitation.safetensors", *policy, nullptr,
-                             PolicyCheckpoint{config, counters, options.maps_label, {}});
-      spdlog::info("imitation: {} demonstrations ({} episodes, {:.1f}% reached the target), agreement {:.1f}%, {:.0f}s",
-                   demos.size(), demos.episodes, demos.episodes > 0 ? 100.0 * demos.successes / demos.episodes : 0.0,
-                   100.0 * im.accuracy, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
+    StartedPolicy started =
+        start_policy(config, options.init_from, options.maps, options.run_dir / "checkpoints", options.maps_label);
+    policy = std::move(started.policy);
+    counters.demonstration_steps = started.demonstration_steps;
   }
   rl::RolloutWorker worker("local", vec_env_config(config, config.num_envs, config.seed), options.maps, *policy,
                            config.seed);

@@ -36,6 +36,7 @@ struct LaunchOptions {
   std::string run_dir;
   std::string config_file;
   std::string maps;
+  std::string init_from;
   int maps_count = 200;
   std::uint64_t maps_seed = 1;
   bool resume = false;
@@ -111,9 +112,14 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
 
   Child learner("learner",
                 {(bin_dir / "surveyor-learner").string(), "--run", o.run, "--run-dir", run_dir.string(), "--config",
-                 config_path.string(), "--maps-label", maps_label},
+                 config_path.string(), "--maps", maps_path.string(), "--maps-label", maps_label},
                 run_dir / "logs" / "learner.log");
   if (o.resume) learner.argv().push_back("--resume");
+  if (!o.init_from.empty()) {
+    if (!std::filesystem::exists(o.init_from))
+      throw std::runtime_error(fmt::format("launch: {}: no such checkpoint (--init-from)", o.init_from));
+    learner.argv().insert(learner.argv().end(), {"--init-from", o.init_from});
+  }
   std::vector<std::unique_ptr<Child>> actors;
   for (int i = 0; i < o.actors; ++i) {
     actors.push_back(std::make_unique<Child>(
@@ -215,6 +221,8 @@ void add_launch_command(CLI::App& app, CommandTable& table) {
   cmd->add_option("--maps-count", o->maps_count, "maps in the generated default set")->capture_default_str();
   cmd->add_option("--maps-seed", o->maps_seed, "seed of the generated default set")->capture_default_str();
   cmd->add_flag("--resume", o->resume, "the learner continues from the latest checkpoint in the run folder");
+  cmd->add_option("--init-from", o->init_from,
+                  "a fresh run's learner starts from this policy checkpoint's weights (a restart resumes instead)");
   cmd->add_option("--max-restarts", o->max_restarts, "restarts per process before giving up")->capture_default_str();
   cmd->add_option("--progress-every", o->progress_every, "seconds between progress lines")->capture_default_str();
   cmd->add_option("--grace", o->grace, "seconds children get after SIGTERM before SIGKILL")->capture_default_str();

@@ -81,6 +81,7 @@ class TestRun {
   [[nodiscard]] const std::string& run() const { return run_; }
   [[nodiscard]] std::filesystem::path run_dir() const { return dir_.file("run"); }
   [[nodiscard]] const learner::RunConfig& config() const { return config_; }
+  [[nodiscard]] const std::filesystem::path& maps() const { return maps_; }
 
   std::unique_ptr<ChildProcess> learner(std::vector<std::string> extra = {}, std::string log = "learner.log") const {
     std::vector<std::string> argv{bin("surveyor-learner"), "--run", run_, "--run-dir", run_dir().string(), "--config",

@@ -314,6 +314,41 @@ TEST(DistributedTraining, MultiHostOverVethWithClusterXml) {
   EXPECT_NE(log.find("PASS"), std::string::npos) << log;
 }
 
+TEST(DistributedTraining, ImitationWarmStartRunsInTheLearnerAndInitFromStartsFromItsWeights) {
+  testing::TempDir dir;
+  learner::RunConfig config = testing::tiny_run_config(2);
+  config.ppo.bc_steps = 64;  // 16 steps on each of the 4 envs
+  config.ppo.bc_epochs = 2;
+  TestRun run(dir, config);
+  auto actor = run.actor(0);
+  auto learner = run.learner({"--maps", run.maps().string()});
+  const auto done = learner->wait_for_exit(90s);
+  ASSERT_TRUE(done.has_value()) << learner->log();
+  ASSERT_EQ(exit_code(*done), 0) << learner->log();
+  EXPECT_NE(learner->log().find("imitation warm start:"), std::string::npos) << learner->log();
+  const LoadedPolicy trained = load_policy_checkpoint(latest_checkpoint(run.run_dir() / "checkpoints"), 1);
+  EXPECT_EQ(trained.info.counters.demonstration_steps, 64);
+  EXPECT_EQ(trained.info.counters.updates, 2);
+  const auto cloned_path = run.run_dir() / "checkpoints" / "imitation.safetensors";
+  ASSERT_TRUE(std::filesystem::exists(cloned_path));
+  const LoadedPolicy cloned = load_policy_checkpoint(cloned_path, 1);
+  // A second run starts from the cloned weights (no imitation of its own): stopped before its first update,
+  // its checkpoint holds exactly those weights.
+  testing::TempDir second_tmp;
+  TestRun second(second_tmp, config, "-init");
+  auto init = second.learner({"--init-from", cloned_path.string(), "--stop-after-updates", "0"});
+  const auto init_done = init->wait_for_exit(60s);
+  ASSERT_TRUE(init_done.has_value()) << init->log();
+  ASSERT_EQ(exit_code(*init_done), 0) << init->log();
+  EXPECT_EQ(init->log().find("imitation warm start:"), std::string::npos) << init->log();
+  const LoadedPolicy started = load_policy_checkpoint(latest_checkpoint(second.run_dir() / "checkpoints"), 1);
+  const auto want = cloned.policy->parameters().values();
+  const auto got = started.policy->parameters().values();
+  ASSERT_EQ(want.size(), got.size());
+  EXPECT_TRUE(std::equal(want.begin(), want.end(), got.begin()));
+  EXPECT_EQ(started.info.counters.demonstration_steps, 0);
+}
+
 TEST(DistributedCli, BadInputFailsNamingTheFileOrField) {
   testing::TempDir dir;
   TestRun run(dir, testing::tiny_run_config(4));
@@ -328,6 +363,12 @@ TEST(DistributedCli, BadInputFailsNamingTheFileOrField) {
   expect_failure(run.learner({"--config", dir.file("nope.yaml").string()}, "l3.log"), "nope.yaml");
   const auto garbage = dir.write("garbage.safetensors", "this is not a checkpoint");
   expect_failure(run.learner({"--resume-from", garbage.string()}, "l4.log"), "garbage.safetensors");
+  expect_failure(run.learner({"--bc_steps=64"}, "l5.log"), "needs --maps");
+  expect_failure(run.learner({"--init-from", dir.file("none.safetensors").string()}, "l6.log"), "none.safetensors");
+  expect_failure(run.learner({"--resume-from", garbage.string(), "--init-from", garbage.string()}, "l7.log"),
+                 "exclude each other");
+  expect_failure(run.learner({"--bc_steps=64", "--maps", dir.file("missing.mapset").string()}, "l8.log"),
+                 "missing.mapset");
   expect_failure(
       std::make_unique<ChildProcess>(std::vector<std::string>{testing::bin("surveyor-actor"), "--run", run.run(),
                                                               "--maps", dir.file("missing.mapset").string()},

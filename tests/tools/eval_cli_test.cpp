@@ -114,6 +114,8 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   expect_cli_failure(dir, "train --local --maps " + set + " --target 2", "target_exposure");
   expect_cli_failure(dir, "train --local --maps " + set + " --resume " + dir.write("junk.safetensors", "junk").string(),
                      "junk.safetensors");
+  expect_cli_failure(dir, "train --local --maps " + set + " --resume " + ckpt + " --init-from " + ckpt,
+                     "exclude each other");
 }
 
 }  // namespace

@@ -152,6 +152,8 @@ TEST(Launch, BadInputFailsNamingTheFileOrOption) {
              "missing.yaml");
   fails_with({"launch", "--num_steps=0", "--run-dir", dir.file("x").string()}, "num_steps");
   fails_with({"launch", "--run", "bad*name", "--run-dir", dir.file("x").string()}, "bad*name");
+  fails_with({"launch", "--init-from", dir.file("none.safetensors").string(), "--run-dir", dir.file("x").string()},
+             "none.safetensors");
   fails_with({"monitor", "--run", r.run, "--timeout", "1"}, "no learner status");
 }
 
