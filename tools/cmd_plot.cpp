@@ -83,6 +83,12 @@ std::vector<double> moving_average(const std::vector<double>& v, int k) {
 
 const cv::Scalar kColours[] = {{200, 90, 30}, {40, 40, 200}, {40, 150, 40}, {160, 40, 160}};  // BGR
 
+// An x tick: millions with one decimal once the axis reaches 2M, thousands below (a short run's axis would
+// otherwise read 0.0M, 0.0M, ... 0.1M).
+std::string step_label(double x, double x_max) {
+  return x_max >= 2e6 ? fmt::format("{:.1f}M", x / 1e6) : fmt::format("{:.0f}k", x / 1e3);
+}
+
 // One panel: axes, ticks, curves; y range [y0, y1].
 enum class Metric { kSuccess, kExposure, kLength };
 
@@ -99,8 +105,8 @@ void panel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, Metri
     cv::putText(img, fmt::format("{:.0f}", y), {area.x + 15, py(y) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
                 cv::LINE_AA);
     const double x = x_max * t / 5.0;
-    cv::putText(img, fmt::format("{:.1f}M", x / 1e6), {px(x) - 15, bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black,
-                1, cv::LINE_AA);
+    cv::putText(img, step_label(x, x_max), {px(x) - 15, bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {right, bottom}, black, 1);
   cv::putText(img, "env steps", {(left + right) / 2 - 35, bottom + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,

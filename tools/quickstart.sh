@@ -31,6 +31,9 @@ eval_one nearest --planner nearest
 eval_one imitation --planner ppo --checkpoint "$out/run/checkpoints/imitation.safetensors" --sample
 eval_one ppo --planner ppo --checkpoint "$policy" --sample
 eval_one ppo_fallback --planner ppo --checkpoint "$policy" --sample --fallback-after 1
+# For reference, what longer training reached: the work-in-progress policy shipped in deploy/models/wip
+# (11.7M env steps, trained for 98%; docs/RESULTS.md), on the same maps.
+eval_one wip_policy --planner ppo --checkpoint deploy/models/wip/ppo_d1_98_global.safetensors --sample
 # The table's reductions are over the maps every compared run completes: the policy alone (a few minutes of
 # training) completes too few, so it is compared with the frontier fallback; its own success rate and steps are
 # in its eval summary line above.
