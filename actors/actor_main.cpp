@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
   app.add_option("--maps", maps_file, "training map-set file")->required();
   app.add_option("--id", id, "actor id, unique in the run (default actor-<host>-<pid>)");
   app.add_option("--index", index, "actor number: selects its env and sampling seed")->capture_default_str();
-  app.add_option("--config", config_file, "YAML file of PPO and distributed config fields (the learner's)");
+  app.add_option("--config", config_file,
+                 "YAML file of PPO and distributed config fields, the learner's (the last one given counts)")
+      ->take_last();
   app.add_option("--max-chunks", max_chunks, "exit after this many chunks");
   app.allow_extras();
   try {
@@ -40,9 +42,7 @@ int main(int argc, char** argv) {
     actors::ActorOptions o;
     o.config = learner::load_run_config(config_file, app.remaining());
     o.run = run;
-    maps::MapSet set = maps::read_map_set(maps_file);
-    if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", maps_file));
-    o.maps = std::move(set.maps);
+    o.maps = maps::read_nonempty_map_set(maps_file).maps;
     char host[256] = {};
     (void)::gethostname(host, sizeof host - 1);
     o.actor_id = id.empty() ? fmt::format("actor-{}-{}", host, ::getpid()) : id;

@@ -67,10 +67,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("--resume-from and --init-from exclude each other");
     if (!init_from.empty() && !std::filesystem::exists(init_from))
       throw std::runtime_error(fmt::format("{}: no such checkpoint (--init-from)", init_from));
-    if (!maps_file.empty()) {
-      o.maps = maps::read_map_set(maps_file).maps;  // throws naming the file
-      if (o.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", maps_file));
-    }
+    if (!maps_file.empty()) o.maps = maps::read_nonempty_map_set(maps_file).maps;
     if (!resume_from.empty()) {
       if (!std::filesystem::exists(resume_from))
         throw std::runtime_error(fmt::format("{}: no such checkpoint", resume_from));

@@ -98,8 +98,7 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
     }
     maps_label = fmt::format("generated d1, seed {}, {} maps", o.maps_seed, o.maps_count);
   } else {
-    const maps::MapSet set = maps::read_map_set(maps_path);  // fail here, naming the file, not in every actor
-    if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", maps_path.string()));
+    const maps::MapSet set = maps::read_nonempty_map_set(maps_path);  // fail here, naming the file, not in every actor
     maps_label = fmt::format("{} ({} maps)", maps_path.filename().string(), set.maps.size());
   }
 

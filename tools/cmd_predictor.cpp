@@ -23,9 +23,7 @@ namespace {
 
 maps::MapSet read_maps(const std::string& path) {
   if (path.empty()) throw std::invalid_argument("--maps FILE is required");
-  maps::MapSet set = maps::read_map_set(path);
-  if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", path));
-  return set;
+  return maps::read_nonempty_map_set(path);
 }
 
 std::string maps_label(const std::string& path, const maps::MapSet& set) {

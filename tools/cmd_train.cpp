@@ -51,8 +51,7 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   }
   if (o.target >= 0.0) config.target_exposure = o.target;
   learner::validate(config);
-  maps::MapSet set = maps::read_map_set(o.maps);
-  if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", o.maps));
+  maps::MapSet set = maps::read_nonempty_map_set(o.maps);
   learner::LocalTrainOptions options;
   options.config = config;
   options.maps = std::move(set.maps);

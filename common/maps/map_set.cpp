@@ -75,6 +75,12 @@ MapSet read_map_set(const std::filesystem::path& path) {
   return parse_map_set(std::span(reinterpret_cast<const std::uint8_t*>(file.data()), file.size()), path.string());
 }
 
+MapSet read_nonempty_map_set(const std::filesystem::path& path) {
+  MapSet set = read_map_set(path);
+  if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", path.string()));
+  return set;
+}
+
 MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source) {
   const std::uint8_t* bytes = file.data();
   if (file.size() < kHeaderBytes) {

@@ -36,6 +36,9 @@ struct MapSet {
 // unknown version, truncation, a checksum mismatch, corrupt compressed data, implausible counts or sizes,
 // or a map that fails validate_map.
 [[nodiscard]] MapSet read_map_set(const std::filesystem::path& path);
+// read_map_set for a consumer that needs at least one map (training, evaluation, tuning): an empty set
+// throws std::runtime_error naming the file.
+[[nodiscard]] MapSet read_nonempty_map_set(const std::filesystem::path& path);
 // The same checks on a whole file already in memory; errors name `source`.
 [[nodiscard]] MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source);
 
