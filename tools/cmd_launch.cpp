@@ -90,17 +90,14 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
   learner::save_run_config(config_path, config);
 
   std::filesystem::path maps_path = o.maps;
-  std::string maps_label;
   if (maps_path.empty()) {
     maps_path = run_dir / "maps.mapset";
     if (!std::filesystem::exists(maps_path)) {
       maps::write_map_set(maps_path, maps::generate_map_set(maps::MapKind::kD1, o.maps_count, o.maps_seed));
     }
-    maps_label = fmt::format("generated d1, seed {}, {} maps", o.maps_seed, o.maps_count);
-  } else {
-    const maps::MapSet set = maps::read_nonempty_map_set(maps_path);  // fail here, naming the file, not in every actor
-    maps_label = fmt::format("{} ({} maps)", maps_path.filename().string(), set.maps.size());
   }
+  // Read here (once) so that a bad file fails naming it, not in every actor.
+  const std::string maps_label = maps::describe_map_set(maps_path, maps::read_nonempty_map_set(maps_path));
 
   const std::filesystem::path bin_dir = self_dir();
   for (const char* exe : {"surveyor-learner", "surveyor-actor"}) {

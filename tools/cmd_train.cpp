@@ -54,9 +54,8 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   maps::MapSet set = maps::read_nonempty_map_set(o.maps);
   learner::LocalTrainOptions options;
   options.config = config;
+  options.maps_label = maps::describe_map_set(o.maps, set);
   options.maps = std::move(set.maps);
-  options.maps_label = fmt::format("{} (kind {}, seed {}, {} maps)", std::filesystem::path(o.maps).filename().string(),
-                                   set.kind, set.seed, options.maps.size());
   options.run_dir = o.run_dir;
   options.resume_from = o.resume;
   options.init_from = o.init_from;

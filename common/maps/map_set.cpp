@@ -75,6 +75,11 @@ MapSet read_map_set(const std::filesystem::path& path) {
   return parse_map_set(std::span(reinterpret_cast<const std::uint8_t*>(file.data()), file.size()), path.string());
 }
 
+std::string describe_map_set(const std::filesystem::path& path, const MapSet& set) {
+  if (!set.generated()) return fmt::format("{} (imported, {} maps)", path.filename().string(), set.maps.size());
+  return fmt::format("{} (kind {}, seed {}, {} maps)", path.filename().string(), set.kind, set.seed, set.maps.size());
+}
+
 MapSet read_nonempty_map_set(const std::filesystem::path& path) {
   MapSet set = read_map_set(path);
   if (set.maps.empty()) throw std::runtime_error(fmt::format("{}: map set holds no maps", path.string()));

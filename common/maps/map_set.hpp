@@ -39,6 +39,9 @@ struct MapSet {
 // read_map_set for a consumer that needs at least one map (training, evaluation, tuning): an empty set
 // throws std::runtime_error naming the file.
 [[nodiscard]] MapSet read_nonempty_map_set(const std::filesystem::path& path);
+// How a run records what it trained on (checkpoints, logs): "d1_train.mapset (kind d1, seed 1, 2000 maps)",
+// or "(imported, N maps)"; train --local and launch label the same file the same way.
+[[nodiscard]] std::string describe_map_set(const std::filesystem::path& path, const MapSet& set);
 // The same checks on a whole file already in memory; errors name `source`.
 [[nodiscard]] MapSet parse_map_set(std::span<const std::uint8_t> file, const std::string& source);
 

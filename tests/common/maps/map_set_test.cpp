@@ -81,6 +81,20 @@ TEST(MapSet, MissingFileNamesThePath) {
   EXPECT_NE(msg.find("absent.maps"), std::string::npos) << msg;
 }
 
+TEST(MapSet, AnEmptySetIsRefusedWhereMapsAreNeededAndSetsDescribeThemselves) {
+  TempDir dir;
+  MapSet empty;
+  write_map_set(dir.file("empty.maps"), empty);
+  EXPECT_TRUE(read_map_set(dir.file("empty.maps")).maps.empty());
+  const std::string msg = error_of([&] { (void)read_nonempty_map_set(dir.file("empty.maps")); });
+  EXPECT_NE(msg.find("empty.maps: map set holds no maps"), std::string::npos) << msg;
+  const MapSet d1 = generate_map_set(MapKind::kD1, 3, 7);
+  EXPECT_EQ(describe_map_set(dir.file("d1.maps"), d1), "d1.maps (kind d1, seed 7, 3 maps)");
+  MapSet imported;
+  imported.maps.push_back(testing::map_from_ascii({"S."}, "tiny"));
+  EXPECT_EQ(describe_map_set("/x/y/plans.maps", imported), "plans.maps (imported, 1 maps)");
+}
+
 TEST(MapSet, TruncatedFilesAreRejectedAtEveryLength) {
   TempDir dir;
   write_map_set(dir.file("full.maps"), generate_map_set(MapKind::kD1, 3, 1));
