@@ -58,6 +58,8 @@ int run_eval(const EvalOptions& o) {
   run.planner = o.planner.name;
   if (o.planner.name == "ppo") run.planner += o.planner.sample ? "-sampled" : "-greedy";
   if (o.planner.fallback_after > 0) run.planner += "+fallback";
+  // frontier+pred with δs other than the checkpoint's gets its own row in the compare table.
+  if (o.planner.delta_free >= 0.0 || o.planner.delta_obstacle >= 0.0) run.planner += "-delta";
   run.planner_detail = factory()->name();
   run.map_set = std::filesystem::path(o.maps).filename().string();
   run.target = o.target;

@@ -48,8 +48,22 @@ EvalSummary summarize(const EvalRun& run) {
   double decision = 0.0;
   long total_steps = 0;
   long fallback_moves = 0;
+  std::int64_t predictions = 0;
+  double prediction_seconds = 0.0;
+  s.has_map_score = !run.episodes.empty();
   for (const auto& e : run.episodes) {
     fallback_moves += e.fallback_moves;
+    s.collisions += e.collisions;
+    s.has_map_score = s.has_map_score && e.map_score.building_cells > 0;
+    s.prediction = s.prediction || e.prediction;
+    s.mean_map_accuracy += e.map_score.accuracy();
+    s.mean_free_accuracy += e.map_score.free_accuracy();
+    s.mean_obstacle_accuracy += e.map_score.obstacle_accuracy();
+    if (e.map_score.building_cells > 0)
+      s.mean_map_decided += static_cast<double>(e.map_score.decided) / e.map_score.building_cells;
+    s.mean_final_observed_exposure += e.final_observed_exposure;
+    predictions += e.predictions;
+    prediction_seconds += e.prediction_seconds;
     if (e.success) steps.push_back(e.steps);
     exposure += e.final_exposure;
     decision += e.decision_seconds;
@@ -63,6 +77,14 @@ EvalSummary summarize(const EvalRun& run) {
   s.mean_final_exposure = s.maps > 0 ? exposure / s.maps : 0.0;
   s.mean_decision_ms = total_steps > 0 ? 1e3 * decision / static_cast<double>(total_steps) : 0.0;
   s.fallback_share = total_steps > 0 ? static_cast<double>(fallback_moves) / static_cast<double>(total_steps) : 0.0;
+  const double n = s.maps > 0 ? s.maps : 1.0;
+  s.mean_map_accuracy /= n;
+  s.mean_free_accuracy /= n;
+  s.mean_obstacle_accuracy /= n;
+  s.mean_map_decided /= n;
+  s.mean_final_observed_exposure /= n;
+  s.predictions_per_episode = static_cast<double>(predictions) / n;
+  s.mean_prediction_ms = predictions > 0 ? 1e3 * prediction_seconds / static_cast<double>(predictions) : 0.0;
   return s;
 }
 
@@ -79,7 +101,21 @@ nlohmann::json to_json(const EvalRun& run) {
                         {"fallback_moves", e.fallback_moves},
                         {"final_exposure", e.final_exposure},
                         {"exposure_curve", e.exposure_curve},
-                        {"path", path}});
+                        {"path", path},
+                        {"prediction", e.prediction},
+                        {"final_observed_exposure", e.final_observed_exposure},
+                        {"predictions", e.predictions},
+                        {"prediction_seconds", e.prediction_seconds}});
+    if (e.map_score.building_cells > 0) {
+      episodes.back()["map"] = {{"building_cells", e.map_score.building_cells},
+                                {"decided", e.map_score.decided},
+                                {"correct", e.map_score.correct},
+                                {"free_decided", e.map_score.free_decided},
+                                {"free_correct", e.map_score.free_correct},
+                                {"obstacle_decided", e.map_score.obstacle_decided},
+                                {"obstacle_correct", e.map_score.obstacle_correct},
+                                {"accuracy", e.map_score.accuracy()}};
+    }
   }
   const EvalSummary s = summarize(run);
   return {{"planner", run.planner},
@@ -95,7 +131,16 @@ nlohmann::json to_json(const EvalRun& run) {
             {"std_steps", s.std_steps},
             {"mean_final_exposure", s.mean_final_exposure},
             {"mean_decision_ms", s.mean_decision_ms},
-            {"fallback_share", s.fallback_share}}},
+            {"fallback_share", s.fallback_share},
+            {"collisions", s.collisions},
+            {"prediction", s.prediction},
+            {"mean_map_accuracy", s.mean_map_accuracy},
+            {"mean_free_accuracy", s.mean_free_accuracy},
+            {"mean_obstacle_accuracy", s.mean_obstacle_accuracy},
+            {"mean_map_decided", s.mean_map_decided},
+            {"mean_final_observed_exposure", s.mean_final_observed_exposure},
+            {"predictions_per_episode", s.predictions_per_episode},
+            {"mean_prediction_ms", s.mean_prediction_ms}}},
           {"episodes", episodes}};
 }
 
@@ -115,9 +160,36 @@ EvalRun eval_run_from_json(const nlohmann::json& j, std::string_view source) {
     e.steps = field<int>(episodes[i], "steps", where);
     e.success = field<bool>(episodes[i], "success", where);
     e.final_exposure = field<double>(episodes[i], "final_exposure", where);
+    if (episodes[i].contains("collisions")) e.collisions = field<int>(episodes[i], "collisions", where);
     if (episodes[i].contains("fallback_moves")) e.fallback_moves = field<int>(episodes[i], "fallback_moves", where);
     if (episodes[i].contains("exposure_curve"))
       e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
+    // Written since frontier+pred (older files have none of them: no map score, no prediction).
+    e.final_observed_exposure = e.final_exposure;
+    if (episodes[i].contains("prediction")) e.prediction = field<bool>(episodes[i], "prediction", where);
+    if (episodes[i].contains("final_observed_exposure"))
+      e.final_observed_exposure = field<double>(episodes[i], "final_observed_exposure", where);
+    if (episodes[i].contains("predictions")) e.predictions = field<std::int64_t>(episodes[i], "predictions", where);
+    if (episodes[i].contains("prediction_seconds"))
+      e.prediction_seconds = field<double>(episodes[i], "prediction_seconds", where);
+    if (episodes[i].contains("map")) {
+      const auto& m = episodes[i].at("map");
+      const std::string mwhere = where + ".map";
+      e.map_score.building_cells = field<int>(m, "building_cells", mwhere);
+      e.map_score.decided = field<int>(m, "decided", mwhere);
+      e.map_score.correct = field<int>(m, "correct", mwhere);
+      e.map_score.free_decided = field<int>(m, "free_decided", mwhere);
+      e.map_score.free_correct = field<int>(m, "free_correct", mwhere);
+      e.map_score.obstacle_decided = field<int>(m, "obstacle_decided", mwhere);
+      e.map_score.obstacle_correct = field<int>(m, "obstacle_correct", mwhere);
+      const auto& ms = e.map_score;
+      if (ms.building_cells < 1 || ms.decided < 0 || ms.decided > ms.building_cells || ms.correct < 0 ||
+          ms.correct > ms.decided || ms.free_decided + ms.obstacle_decided != ms.decided ||
+          ms.free_correct + ms.obstacle_correct != ms.correct || ms.free_correct > ms.free_decided ||
+          ms.obstacle_correct > ms.obstacle_decided || ms.free_correct < 0 || ms.obstacle_correct < 0) {
+        throw std::runtime_error(fmt::format("{}: inconsistent cell counts", mwhere));
+      }
+    }
     run.episodes.push_back(std::move(e));
   }
   return run;
@@ -174,35 +246,48 @@ std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
         reductions.push_back(b > 0 ? 1.0 - static_cast<double>(e.steps) / b : 0.0);
       }
       const MeanStd ms = mean_std(reductions);
+      const EvalSummary summary = summarize(*r);
       rows.push_back(CompareRow{r->planner, r->map_set, r->target, static_cast<int>(reductions.size()), ms.mean, ms.std,
-                                summarize(*r).success_rate, r == base});
+                                summary.success_rate, r == base, summary.has_map_score, summary.mean_map_accuracy});
     }
   }
   return rows;
 }
 
 std::string format_compare_table(const std::vector<CompareRow>& rows) {
-  std::string out = fmt::format("{:<28} {:>7} {:<16} {:>6} {:>22} {:>9}\n", "map set", "target", "planner", "maps",
-                                "reduction mean (std)", "[success]");
+  std::string out = fmt::format("{:<28} {:>7} {:<20} {:>6} {:>22} {:>9} {:>8}\n", "map set", "target", "planner",
+                                "maps", "reduction mean (std)", "[success]", "map acc");
   for (const auto& r : rows) {
     const std::string reduction = r.baseline
                                       ? std::string("baseline")
                                       : fmt::format("{:.2f}% ({:.2f}%)", 100 * r.mean_reduction, 100 * r.std_reduction);
-    out += fmt::format("{:<28} {:>6.0f}% {:<16} {:>6} {:>22} {:>8.0f}%\n", r.map_set, 100 * r.target, r.planner,
-                       r.common_maps, reduction, 100 * r.success_rate);
+    const std::string accuracy = r.has_map_score ? fmt::format("{:.2f}%", 100 * r.map_accuracy) : std::string("-");
+    out += fmt::format("{:<28} {:>6.0f}% {:<20} {:>6} {:>22} {:>8.0f}% {:>8}\n", r.map_set, 100 * r.target, r.planner,
+                       r.common_maps, reduction, 100 * r.success_rate, accuracy);
   }
   return out;
 }
 
 std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
-  const std::string fallback =
+  std::string fallback =
       s.fallback_share > 0.0 ? fmt::format("  fallback {:.1f}% of moves", 100 * s.fallback_share) : "";
+  if (s.collisions > 0 || s.prediction) fallback += fmt::format("  collisions {}", s.collisions);
+  std::string map;
+  if (s.prediction) {
+    map = fmt::format(
+        "\n{:<16} exposure counts predicted cells: observed only {:.2f}%  final map accuracy {:.2f}% (free {:.2f}%, "
+        "obstacle {:.2f}%, decided {:.2f}% of the building)  predictor {:.1f} runs/episode, {:.2f} ms/run",
+        "", 100 * s.mean_final_observed_exposure, 100 * s.mean_map_accuracy, 100 * s.mean_free_accuracy,
+        100 * s.mean_obstacle_accuracy, 100 * s.mean_map_decided, s.predictions_per_episode, s.mean_prediction_ms);
+  } else if (s.has_map_score) {
+    map = fmt::format("  map accuracy {:.2f}%", 100 * s.mean_map_accuracy);
+  }
   return fmt::format(
              "{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  "
              "decision {:.3f} ms/step",
              run.planner, 100 * run.target, s.maps, 100 * s.success_rate, s.mean_steps, s.std_steps,
              100 * s.mean_final_exposure, s.mean_decision_ms) +
-         fallback;
+         fallback + map;
 }
 
 }  // namespace surveyor::tools

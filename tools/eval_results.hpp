@@ -29,6 +29,20 @@ struct EvalSummary {
   double mean_final_exposure = 0.0;  // over all episodes
   double mean_decision_ms = 0.0;     // planner time per step
   double fallback_share = 0.0;       // fraction of all moves decided by the planner's fallback
+  long collisions = 0;               // refused moves over all episodes
+  // The final map against the truth (episode.hpp MapScore), means over all episodes; a run read from a
+  // file written before these were recorded has has_map_score = false.
+  bool has_map_score = false;
+  double mean_map_accuracy = 0.0;       // correct / decided building cells
+  double mean_free_accuracy = 0.0;      // correct / decided free cells
+  double mean_obstacle_accuracy = 0.0;  // correct / decided obstacle cells
+  double mean_map_decided = 0.0;        // decided / building cells of the final map
+  // +pred runs: the exposure is with prediction; these say what the observation alone gave and what the
+  // predictor cost.
+  bool prediction = false;
+  double mean_final_observed_exposure = 0.0;
+  double predictions_per_episode = 0.0;
+  double mean_prediction_ms = 0.0;  // per predictor run
 };
 
 [[nodiscard]] EvalSummary summarize(const EvalRun& run);
@@ -48,6 +62,8 @@ struct CompareRow {
   double std_reduction = 0.0;
   double success_rate = 0.0;  // over all maps of the run
   bool baseline = false;
+  bool has_map_score = false;
+  double map_accuracy = 0.0;  // mean final map accuracy over all maps of the run (EvalSummary)
 };
 
 // Groups runs by (map set, target). In each group the baseline is the run whose planner is "frontier";

@@ -1,16 +1,27 @@
 #include "tools/planner_factory.hpp"
 
+#include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
+#include "common/predict/predicted_planner.hpp"
+#include "common/predict/predictor.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
 
 namespace surveyor::tools {
 
 void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
-  cmd.add_option("--planner", options.name, "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint)")
+  cmd.add_option(
+         "--planner", options.name,
+         "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor)")
+      ->capture_default_str();
+  cmd.add_option("--predictor", options.predictor,
+                 "frontier+pred: map predictor checkpoint (.safetensors with its tuned deltas)");
+  cmd.add_option("--predict-every-cells", options.predict_every_cells,
+                 "frontier+pred: re-run the predictor once this many cells were newly observed (1 = on every change)")
       ->capture_default_str();
   cmd.add_option("--checkpoint", options.checkpoint,
                  "ppo: policy checkpoint (.safetensors); it carries its own settings");
@@ -19,6 +30,10 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--fallback-after", options.fallback_after,
                  "ppo: hand over to the frontier planner after this many moves without a new cell (0 = never)")
       ->capture_default_str();
+  cmd.add_option("--delta-free", options.delta_free,
+                 "frontier+pred: use this delta_free instead of the checkpoint's (in [0, 1])");
+  cmd.add_option("--delta-obstacle", options.delta_obstacle,
+                 "frontier+pred: use this delta_obstacle instead of the checkpoint's (in [0, 1])");
   cmd.add_option("--lambda", options.frontier.lambda, "cost weight of the cost-utility frontier planner")
       ->capture_default_str();
   cmd.add_option("--form", options.form,
@@ -49,6 +64,14 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     throw std::invalid_argument(
         fmt::format("--checkpoint, --sample and --fallback-after apply to --planner ppo, not '{}'", options.name));
   }
+  const bool pred = options.name == "frontier+pred";
+  if (!pred && (!options.predictor.empty() || options.predict_every_cells != 1 || options.delta_free != -1.0 ||
+                options.delta_obstacle != -1.0)) {
+    throw std::invalid_argument(
+        fmt::format("--predictor, --predict-every-cells, --delta-free and --delta-obstacle apply to --planner "
+                    "frontier+pred, not '{}'",
+                    options.name));
+  }
   if (options.name == "frontier") {
     config.mode = planning::FrontierMode::kCostUtility;
   } else if (options.name == "nearest") {
@@ -64,8 +87,37 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     return [ppo, path]() -> std::unique_ptr<planning::Planner> {
       return std::make_unique<learner::PolicyPlanner>(learner::load_policy_checkpoint(path, 1).policy, ppo);
     };
+  } else if (pred) {
+    if (options.predictor.empty())
+      throw std::invalid_argument(
+          "--planner frontier+pred needs --predictor CHECKPOINT (a map predictor .safetensors)");
+    if (options.predict_every_cells < 1) {
+      throw std::invalid_argument(fmt::format("--predict-every-cells {} must be >= 1", options.predict_every_cells));
+    }
+    config.mode = planning::FrontierMode::kCostUtility;
+    predict::Thresholds t = predict::Predictor::load(options.predictor, 1).thresholds();  // fail now if bad
+    const bool override_deltas = options.delta_free >= 0.0 || options.delta_obstacle >= 0.0;
+    if (options.delta_free >= 0.0) t.delta_free = options.delta_free;
+    if (options.delta_obstacle >= 0.0) t.delta_obstacle = options.delta_obstacle;
+    // -1 (the default) keeps the checkpoint's value; anything else must be a δ.
+    for (const auto& [value, flag] :
+         {std::pair{options.delta_free, "--delta-free"}, std::pair{options.delta_obstacle, "--delta-obstacle"}}) {
+      if (value != -1.0 && !(value >= 0.0 && value <= 1.0))
+        throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", flag, value));
+    }
+    const predict::PredictedPlannerConfig pc{config, options.predict_every_cells};
+    const std::string path = options.predictor;
+    const std::string label =
+        fmt::format("{} (delta_free={:g}, delta_obstacle={:g}{})", std::filesystem::path(path).filename().string(),
+                    t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the checkpoint's" : "");
+    return [pc, path, label, t]() -> std::unique_ptr<planning::Planner> {
+      auto predictor = std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1));
+      predictor->set_thresholds(t);
+      return std::make_unique<predict::PredictedFrontierPlanner>(std::move(predictor), pc, label);
+    };
   } else {
-    throw std::invalid_argument(fmt::format("--planner '{}' is not one of: frontier, nearest, ppo", options.name));
+    throw std::invalid_argument(
+        fmt::format("--planner '{}' is not one of: frontier, nearest, ppo, frontier+pred", options.name));
   }
   return
       [config]() -> std::unique_ptr<planning::Planner> { return std::make_unique<planning::FrontierPlanner>(config); };

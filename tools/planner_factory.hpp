@@ -1,6 +1,7 @@
 #pragma once
 // Builds planners by their stable names: frontier (cost-utility), nearest, ppo (a trained policy from
-// --checkpoint, optionally with the frontier fallback); later frontier+pred, ppo+pred.
+// --checkpoint, optionally with the frontier fallback), frontier+pred (the cost-utility planner on the map
+// predictor's synthesised map, --predictor CHECKPOINT); later ppo+pred.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -21,9 +22,14 @@ struct PlannerOptions {
   bool sample = false;                // ppo: sample instead of greedy
   std::uint64_t seed = 1;             // ppo: sampling seed
   int fallback_after = 0;             // ppo: frontier fallback after this many moves without a new cell
+  std::string predictor;              // +pred: the map predictor checkpoint (δs in its metadata)
+  int predict_every_cells = 1;        // +pred: re-run the predictor after this many newly observed cells
+  double delta_free = -1.0;           // +pred: override the checkpoint's δs (-1: keep the checkpoint's)
+  double delta_obstacle = -1.0;
 };
 
-// Declares --planner, --lambda, --form, --checkpoint, --sample, --seed, --fallback-after on `cmd`.
+// Declares --planner, --lambda, --form, --checkpoint, --sample, --seed, --fallback-after, --predictor,
+// --predict-every-cells, --delta-free, --delta-obstacle (and the cost-utility refinements) on `cmd`.
 void add_planner_options(CLI::App& cmd, PlannerOptions& options);
 
 // A function that makes one fresh planner per call (each worker thread owns its own).

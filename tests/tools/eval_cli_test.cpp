@@ -58,6 +58,70 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --target -1", "--target -1");
 }
 
+std::string shipped_predictor() {
+  return std::string(SURVEYOR_TEST_SOURCE_DIR) + "/deploy/models/predictor_d1.safetensors";
+}
+
+TEST(EvalCli, FrontierPlusPredRunsWithThePredictorAndReportsTheMapAccuracy) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 1000 --out " + set).exit_code, 0);
+  const std::string pred = dir.file("pred.json").string();
+  const std::string base = dir.file("base.json").string();
+  auto r = run_surveyor(dir, "eval --maps " + set + " --planner frontier+pred --predictor " + shipped_predictor() +
+                                 " --target 0.85 --threads 1 --json " + pred);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("final map accuracy"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("predictor_d1.safetensors"), std::string::npos) << r.output;
+  r = run_surveyor(dir, "eval --maps " + set + " --planner frontier --target 0.85 --json " + base);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(read_file(pred));
+  EXPECT_EQ(j.at("planner").get<std::string>(), "frontier+pred");
+  EXPECT_TRUE(j.at("summary").at("prediction").get<bool>());
+  for (const auto& e : j.at("episodes")) {
+    EXPECT_EQ(e.at("collisions").get<int>(), 0);
+    EXPECT_TRUE(e.at("prediction").get<bool>());
+    EXPECT_GE(e.at("final_exposure").get<double>(), e.at("final_observed_exposure").get<double>());
+    EXPECT_GT(e.at("predictions").get<int>(), 0);
+    const auto& m = e.at("map");
+    EXPECT_GT(m.at("decided").get<int>(), 0);
+    EXPECT_LE(m.at("correct").get<int>(), m.at("decided").get<int>());
+  }
+  const double accuracy = j.at("summary").at("mean_map_accuracy").get<double>();
+  EXPECT_GT(accuracy, 0.5);
+  EXPECT_LE(accuracy, 1.0);
+  const auto cmp = run_surveyor(dir, "eval --compare " + base + " " + pred);
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
+  EXPECT_NE(cmp.output.find("map acc"), std::string::npos) << cmp.output;
+  EXPECT_NE(cmp.output.find("frontier+pred"), std::string::npos) << cmp.output;
+}
+
+TEST(EvalCli, FrontierPlusPredWithoutAUsablePredictorExitsOneNamingIt) {
+  TempDir dir;
+  const std::string set = make_set(dir, 1);
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+pred", "--predictor");
+  expect_cli_failure(
+      dir, "eval --maps " + set + " --planner frontier+pred --predictor " + dir.file("missing.safetensors").string(),
+      "missing.safetensors");
+  const auto junk = dir.write("junk.safetensors", "not a safetensors file");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+pred --predictor " + junk.string(),
+                     "junk.safetensors");
+  // A PPO policy checkpoint is not a map predictor.
+  const std::string policy = std::string(SURVEYOR_TEST_SOURCE_DIR) + "/deploy/models/wip/ppo_d1_98_global.safetensors";
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+pred --predictor " + policy,
+                     "ppo_d1_98_global.safetensors");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier --predictor " + shipped_predictor(),
+                     "--predictor");
+  expect_cli_failure(
+      dir,
+      "eval --maps " + set + " --planner frontier+pred --predictor " + shipped_predictor() + " --predict-every-cells 0",
+      "--predict-every-cells 0");
+  expect_cli_failure(
+      dir,
+      "eval --maps " + set + " --planner frontier+pred --predictor " + shipped_predictor() + " --delta-obstacle 1.5",
+      "--delta-obstacle 1.5");
+}
+
 TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   TempDir dir;
   const std::string set = make_set(dir, 4);

@@ -84,5 +84,77 @@ TEST(EvalResults, JsonRoundTripAndErrorsNameTheField) {
   }
 }
 
+planning::MapScore map_score(int building, int free_decided, int free_correct, int obstacle_decided,
+                             int obstacle_correct) {
+  return planning::MapScore{building,
+                            free_decided + obstacle_decided,
+                            free_correct + obstacle_correct,
+                            free_decided,
+                            free_correct,
+                            obstacle_decided,
+                            obstacle_correct};
+}
+
+TEST(EvalResults, PredictionRunsReportTheFinalMapAccuracyInSummaryJsonAndCompare) {
+  EvalRun base = make_run("frontier", {{100, true}, {200, true}});
+  for (auto& e : base.episodes) e.map_score = map_score(100, 80, 80, 18, 18);  // observed only: all right
+  EvalRun pred = make_run("frontier+pred", {{30, true}, {50, true}});
+  // Map 0: 99 decided, 90 right (free 80 of 85, obstacle 10 of 14); map 1: 100 decided, 95 right
+  // (free 85 of 88, obstacle 10 of 12). Means: accuracy (90/99 + 95/100) / 2 = 92.95%, free (80/85 + 85/88) / 2.
+  pred.episodes[0].map_score = map_score(100, 85, 80, 14, 10);
+  pred.episodes[1].map_score = map_score(100, 88, 85, 12, 10);
+  for (auto& e : pred.episodes) {
+    e.prediction = true;
+    e.final_observed_exposure = 0.6;
+    e.predictions = 10;
+    e.prediction_seconds = 0.05;
+  }
+  const EvalSummary s = summarize(pred);
+  EXPECT_TRUE(s.prediction);
+  EXPECT_TRUE(s.has_map_score);
+  EXPECT_DOUBLE_EQ(s.mean_map_accuracy, (90.0 / 99 + 95.0 / 100) / 2);
+  EXPECT_DOUBLE_EQ(s.mean_free_accuracy, (80.0 / 85 + 85.0 / 88) / 2);
+  EXPECT_DOUBLE_EQ(s.mean_obstacle_accuracy, (10.0 / 14 + 10.0 / 12) / 2);
+  EXPECT_DOUBLE_EQ(s.mean_map_decided, 0.995);
+  EXPECT_DOUBLE_EQ(s.mean_final_observed_exposure, 0.6);
+  EXPECT_DOUBLE_EQ(s.predictions_per_episode, 10.0);
+  EXPECT_DOUBLE_EQ(s.mean_prediction_ms, 5.0);
+  const std::string line = format_summary_line(pred, s);
+  EXPECT_NE(line.find("final map accuracy 92.95%"), std::string::npos) << line;
+  EXPECT_NE(line.find("observed only 60.00%"), std::string::npos) << line;
+  EXPECT_NE(line.find("collisions 0"), std::string::npos) << line;
+  // JSON: per episode and in the summary, read back the same.
+  const nlohmann::json j = to_json(pred);
+  EXPECT_DOUBLE_EQ(j.at("summary").at("mean_map_accuracy").get<double>(), s.mean_map_accuracy);
+  EXPECT_EQ(j.at("episodes")[0].at("map").at("correct").get<int>(), 90);
+  const EvalRun back = eval_run_from_json(j, "pred.json");
+  EXPECT_TRUE(back.episodes[1].prediction);
+  EXPECT_EQ(back.episodes[1].map_score.obstacle_correct, 10);
+  EXPECT_DOUBLE_EQ(summarize(back).mean_map_accuracy, s.mean_map_accuracy);
+  // The compare table's extra column; a run without map scores (an older file) shows '-'.
+  const auto rows = compare_runs({base, pred, make_run("nearest", {{90, true}, {150, true}})});
+  const std::string table = format_compare_table(rows);
+  EXPECT_NE(table.find("map acc"), std::string::npos) << table;
+  EXPECT_NE(table.find("100.00%"), std::string::npos) << table;
+  EXPECT_NE(table.find("92.95%"), std::string::npos) << table;
+  const CompareRow& p = rows[0].planner == "frontier+pred" ? rows[0] : rows[1];
+  EXPECT_DOUBLE_EQ(p.map_accuracy, s.mean_map_accuracy);
+  EXPECT_DOUBLE_EQ(p.mean_reduction, (0.7 + 0.75) / 2);
+  for (const auto& r : rows) EXPECT_EQ(r.has_map_score, r.planner != "nearest") << r.planner;
+}
+
+TEST(EvalResults, InconsistentMapCountsInAFileNameTheEpisode) {
+  EvalRun run = make_run("frontier+pred", {{30, true}});
+  run.episodes[0].map_score = map_score(100, 85, 80, 14, 10);
+  nlohmann::json j = to_json(run);
+  j["episodes"][0]["map"]["correct"] = 120;
+  try {
+    (void)eval_run_from_json(j, "x.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json: episodes[0].map"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace surveyor::tools
