@@ -258,8 +258,10 @@ std::string format_compare_table(const std::vector<CompareRow>& rows) {
   std::string out = fmt::format("{:<28} {:>7} {:<20} {:>6} {:>22} {:>9} {:>8}\n", "map set", "target", "planner",
                                 "maps", "reduction mean (std)", "[success]", "map acc");
   for (const auto& r : rows) {
-    const std::string reduction = r.baseline
-                                      ? std::string("baseline")
+    // No map that every run completes: there is nothing to average, and "0.00%" would read as parity.
+    const std::string reduction = r.baseline ? std::string("baseline")
+                                  : r.common_maps == 0
+                                      ? std::string("n/a (no common map)")
                                       : fmt::format("{:.2f}% ({:.2f}%)", 100 * r.mean_reduction, 100 * r.std_reduction);
     const std::string accuracy = r.has_map_score ? fmt::format("{:.2f}%", 100 * r.map_accuracy) : std::string("-");
     out += fmt::format("{:<28} {:>6.0f}% {:<20} {:>6} {:>22} {:>8.0f}% {:>8}\n", r.map_set, 100 * r.target, r.planner,

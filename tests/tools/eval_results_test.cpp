@@ -62,6 +62,15 @@ TEST(EvalResults, CompareUsesMapsWhereEveryPlannerSucceeded) {
   EXPECT_NE(format_compare_table(rows).find("37.50% (12.50%)"), std::string::npos);
 }
 
+TEST(EvalResults, CompareSaysWhenNoMapIsCompletedByEveryRun) {
+  const EvalRun base = make_run("frontier", {{100, true}, {200, true}});
+  const EvalRun failing = make_run("ppo", {{400, false}, {400, false}});
+  const auto rows = compare_runs({base, failing});
+  const std::string table = format_compare_table(rows);
+  EXPECT_NE(table.find("n/a (no common map)"), std::string::npos) << table;
+  EXPECT_EQ(table.find("0.00% (0.00%)"), std::string::npos) << table;
+}
+
 TEST(EvalResults, CompareRefusesGroupsWithoutFrontierOrWithOtherMaps) {
   EXPECT_THROW((void)compare_runs({make_run("nearest", {{1, true}})}), std::runtime_error);
   EXPECT_THROW((void)compare_runs({make_run("frontier", {{1, true}}), make_run("nearest", {{1, true}, {2, true}})}),
