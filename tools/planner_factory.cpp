@@ -27,6 +27,12 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--path-gain-top-k", options.frontier.path_gain_top_k,
                  "re-rank the K best goals by the gain along their path")
       ->capture_default_str();
+  cmd.add_option("--tour-cluster-size", options.frontier.tour_cluster_size,
+                 "head for the first frontier cluster of a global tour, clusters of at most N cells (0 = off)")
+      ->capture_default_str();
+  cmd.add_option("--tour-min-gain", options.frontier.tour_min_gain,
+                 "tour: clusters exposing fewer cells than this are visited last")
+      ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

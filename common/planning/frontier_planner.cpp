@@ -3,16 +3,33 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "common/grid/moves.hpp"
+
 namespace surveyor::planning {
+
+FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config) {
+  if (!(config.lambda >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: lambda {} must be >= 0", config.lambda));
+  if (config.path_gain_top_k < 0)
+    throw std::invalid_argument(fmt::format("frontier: path_gain_top_k {} must be >= 0", config.path_gain_top_k));
+  if (config.tour_cluster_size < 0)
+    throw std::invalid_argument(fmt::format("frontier: tour_cluster_size {} must be >= 0", config.tour_cluster_size));
+  if (config.tour_min_gain < 1)
+    throw std::invalid_argument(fmt::format("frontier: tour_min_gain {} must be >= 1", config.tour_min_gain));
+}
 
 std::string FrontierPlanner::name() const {
   if (config_.mode == FrontierMode::kNearest) return "nearest";
   static constexpr const char* kForms[] = {"linear", "exp", "rate"};
-  return fmt::format("frontier({}, lambda={:g}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
-                     config_.all_cells ? ", all cells" : "");
+  std::string tour;
+  if (config_.tour_cluster_size > 0)
+    tour = fmt::format(", tour {}/{}", config_.tour_cluster_size, config_.tour_min_gain);
+  return fmt::format("frontier({}, lambda={:g}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
+                     config_.all_cells ? ", all cells" : "", tour);
 }
 
 double FrontierPlanner::score(int utility, int cost) const {
@@ -66,17 +83,230 @@ int FrontierPlanner::path_utility(const PlannerInput& input, int goal) {
   return gain;
 }
 
+void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
+  const int w = k.width();
+  const int h = k.height();
+  cluster_of_.assign(static_cast<std::size_t>(w * h), -1);
+  clusters_.clear();
+  auto at = [&](int i) -> int& { return cluster_of_[static_cast<std::size_t>(i)]; };
+  // Frontier clusters: grown breadth-first over 8-connected reachable frontier cells, seeds in row-major
+  // order, each stopping at tour_cluster_size cells. The clusters depend on the map only, not on where
+  // the agent stands, so they stay the same while the agent walks through known cells.
+  const auto max_size = static_cast<std::size_t>(config_.tour_cluster_size);
+  for (int seed = 0; seed < w * h; ++seed) {
+    if (at(seed) != -1 || field_.distance(seed) == DistanceField::kUnreachable || !is_frontier(k, seed % w, seed / w))
+      continue;
+    const int id = static_cast<int>(clusters_.size());
+    clusters_.emplace_back();
+    std::vector<int>& members = clusters_.back();
+    queue_.assign(1, seed);
+    at(seed) = id;
+    std::size_t head = 0;
+    for (; head < queue_.size() && members.size() < max_size; ++head) {
+      const int c = queue_[head];
+      members.push_back(c);
+      const Cell cc{c % w, c / w};
+      for (int a = 0; a < kNumMoves; ++a) {
+        const Cell n = move_target(cc, a);
+        if (n.x < 0 || n.y < 0 || n.x >= w || n.y >= h) continue;
+        const int ni = n.y * w + n.x;
+        if (at(ni) != -1 || field_.distance(ni) == DistanceField::kUnreachable || !is_frontier(k, n.x, n.y)) continue;
+        at(ni) = id;
+        queue_.push_back(ni);
+      }
+    }
+    for (; head < queue_.size(); ++head) at(queue_[head]) = -1;  // queued past the size limit: next cluster
+  }
+  // Unknown cells: flooded 4-connected through unknown space from the frontier, so each belongs to the
+  // cluster it is nearest to (ties to the earlier, nearer cluster).
+  queue_.clear();
+  static constexpr int kDx[4] = {1, -1, 0, 0};
+  static constexpr int kDy[4] = {0, 0, 1, -1};
+  for (int id = 0; id < static_cast<int>(clusters_.size()); ++id) {
+    for (const int f : clusters_[static_cast<std::size_t>(id)]) {
+      for (int a = 0; a < 4; ++a) {
+        const int x = f % w + kDx[a];
+        const int y = f / w + kDy[a];
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        const int u = y * w + x;
+        if (k.is_unknown(u) && at(u) == -1) {
+          at(u) = id;
+          queue_.push_back(u);
+        }
+      }
+    }
+  }
+  for (std::size_t head = 0; head < queue_.size(); ++head) {
+    const int c = queue_[head];
+    for (int a = 0; a < 4; ++a) {
+      const int x = c % w + kDx[a];
+      const int y = c / w + kDy[a];
+      if (x < 0 || y < 0 || x >= w || y >= h) continue;
+      const int u = y * w + x;
+      if (k.is_unknown(u) && at(u) == -1) {
+        at(u) = at(c);
+        queue_.push_back(u);
+      }
+    }
+  }
+}
+
+void FrontierPlanner::order_tour(int n) {
+  // Open tour from the agent over tour_nodes_[0..n): nearest neighbour, then 2-opt until no reversal helps.
+  auto cost = [&](int a, int b) {  // a == -1: the agent
+    return a < 0 ? start_edge_[static_cast<std::size_t>(b)] : edge_[static_cast<std::size_t>(a * n + b)];
+  };
+  std::vector<int>& p = queue_;  // positions 0..n-1 into tour_nodes_
+  p.clear();
+  std::vector<bool> used(static_cast<std::size_t>(n), false);
+  int current = -1;
+  for (int step = 0; step < n; ++step) {
+    int best = -1;
+    for (int j = 0; j < n; ++j) {
+      if (!used[static_cast<std::size_t>(j)] && (best < 0 || cost(current, j) < cost(current, best))) best = j;
+    }
+    used[static_cast<std::size_t>(best)] = true;
+    p.push_back(best);
+    current = best;
+  }
+  bool improved = true;
+  for (int round = 0; improved && round < 50; ++round) {
+    improved = false;
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const int before = i == 0 ? -1 : p[static_cast<std::size_t>(i - 1)];
+        const int after = j + 1 < n ? p[static_cast<std::size_t>(j + 1)] : -2;
+        const int pi = p[static_cast<std::size_t>(i)];
+        const int pj = p[static_cast<std::size_t>(j)];
+        const std::int32_t old_cost = cost(before, pi) + (after >= 0 ? cost(pj, after) : 0);
+        const std::int32_t new_cost = cost(before, pj) + (after >= 0 ? cost(pi, after) : 0);
+        if (new_cost < old_cost) {
+          std::reverse(p.begin() + i, p.begin() + j + 1);
+          improved = true;
+        }
+      }
+    }
+  }
+  std::vector<int> ordered(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    ordered[static_cast<std::size_t>(i)] = tour_nodes_[static_cast<std::size_t>(p[static_cast<std::size_t>(i)])];
+  tour_nodes_ = std::move(ordered);
+}
+
+int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
+  const sim::KnowledgeMap& k = input.knowledge;
+  build_clusters(k);
+  const int clusters = static_cast<int>(clusters_.size());
+  gains_.clear();
+  if (clusters == 0) return -1;
+  // Each candidate's gain per cluster, and each cluster's best gain.
+  cluster_gain_.assign(static_cast<std::size_t>(clusters), 0);
+  count_.assign(static_cast<std::size_t>(clusters), 0);
+  const std::uint8_t* v = k.values();
+  for (const int i : field_.order()) {
+    if (field_.distance(i) == 0) continue;
+    if (!config_.all_cells && !is_frontier(k, i % k.width(), i / k.width())) continue;
+    begin_count(k);
+    touched_.clear();
+    sim::cast_rays(
+        input.rays, i % k.width(), i / k.width(), k.width(), k.height(),
+        [v](int c) { return v[c] == sim::kObstacleValue; },
+        [&](int c) {
+          const auto cs = static_cast<std::size_t>(c);
+          if (v[c] != sim::kUnknownValue || stamp_[cs] == stamp_value_) return;
+          stamp_[cs] = stamp_value_;
+          const int l = cluster_of_[cs];
+          if (l < 0) return;
+          if (count_[static_cast<std::size_t>(l)]++ == 0) touched_.push_back(l);
+        });
+    for (const int l : touched_) {
+      const int g = count_[static_cast<std::size_t>(l)];
+      gains_.push_back(ClusterGain{i, l, g});
+      cluster_gain_[static_cast<std::size_t>(l)] = std::max(cluster_gain_[static_cast<std::size_t>(l)], g);
+      count_[static_cast<std::size_t>(l)] = 0;
+    }
+  }
+  // Tour nodes: clusters worth a visit now; the small ones only when nothing else is left.
+  tour_nodes_.clear();
+  for (int threshold : {config_.tour_min_gain, 1}) {
+    for (int c = 0; c < clusters; ++c) {
+      if (cluster_gain_[static_cast<std::size_t>(c)] >= std::max(threshold, 1)) tour_nodes_.push_back(c);
+    }
+    if (!tour_nodes_.empty()) break;
+  }
+  const int n = static_cast<int>(tour_nodes_.size());
+  if (n == 0) return -1;
+  if (n == 1) return tour_nodes_[0];
+  if (cluster_field_.size() < static_cast<std::size_t>(n)) cluster_field_.resize(static_cast<std::size_t>(n));
+  // The agent-to-cluster edge is the path length to the cluster's cost-utility best cell (its
+  // viewpoint), the cell the agent would head for: a step towards it shortens that edge by exactly one and
+  // every other by at most one, so the tour keeps its first cluster from one step to the next. The
+  // cluster that holds the previous goal gets kTourHysteresis steps off, so near-ties do not flip.
+  constexpr std::int32_t kTourHysteresis = 2;
+  start_edge_.assign(static_cast<std::size_t>(n), std::numeric_limits<std::int32_t>::max());
+  edge_.assign(static_cast<std::size_t>(n * n), std::numeric_limits<std::int32_t>::max());
+  std::vector<double> best(static_cast<std::size_t>(clusters), -1.0);
+  std::vector<std::int32_t> viewpoint_distance(static_cast<std::size_t>(clusters), 0);
+  std::vector<bool> holds_previous(static_cast<std::size_t>(clusters), false);
+  for (const ClusterGain& g : gains_) {
+    const auto c = static_cast<std::size_t>(g.cluster);
+    const double sc = score(g.gain, field_.distance(g.cell));
+    if (sc > best[c]) {
+      best[c] = sc;
+      viewpoint_distance[c] = field_.distance(g.cell);
+    }
+    if (g.cell == previous_goal_) holds_previous[c] = true;
+  }
+  for (int a = 0; a < n; ++a) {
+    const std::vector<int>& cells = clusters_[static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(a)])];
+    cluster_field_[static_cast<std::size_t>(a)].compute_multi(k, cells);
+    const auto c = static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(a)]);
+    start_edge_[static_cast<std::size_t>(a)] =
+        std::max<std::int32_t>(0, viewpoint_distance[c] - (holds_previous[c] ? kTourHysteresis : 0));
+  }
+  for (int a = 0; a < n; ++a) {
+    const DistanceField& fa = cluster_field_[static_cast<std::size_t>(a)];
+    for (int b = 0; b < n; ++b) {
+      std::int32_t& e = edge_[static_cast<std::size_t>(a * n + b)];
+      for (const int f : clusters_[static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(b)])]) {
+        const std::int32_t d = fa.distance(f);
+        if (d >= 0) e = std::min(e, d);
+      }
+    }
+  }
+  order_tour(n);
+  return tour_nodes_[0];
+}
+
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.compute(k, input.agent);
-  if (config_.commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 &&
-      utility(input, previous_goal_) > 0) {
+  // The tour always commits: re-choosing its first cluster every step flipped between two clusters on
+  // some tuning maps (measured: 1-3 of 20 d1 maps stalled), as FUEL re-plans at a reached viewpoint.
+  const bool commit = config_.commit || (config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0);
+  if (commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 && utility(input, previous_goal_) > 0) {
     return field_.first_action_towards(k, Cell{previous_goal_ % k.width(), previous_goal_ / k.width()});
   }
   int best = -1;
   candidates_.clear();
   double best_score = -std::numeric_limits<double>::infinity();
-  for (const int i : field_.order()) {  // increasing distance: ties already favour the nearer cell
+  const int first_cluster =
+      config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0 ? tour_first_cluster(input) : -1;
+  if (first_cluster >= 0) {
+    // Goal: the best cell for the tour's first cluster, scored by that cluster's cells (gains_ holds the
+    // candidates in order of distance, so ties favour the nearer cell).
+    for (const ClusterGain& g : gains_) {
+      if (g.cluster != first_cluster) continue;
+      const double s = score(g.gain, field_.distance(g.cell));
+      candidates_.push_back(Candidate{s, g.cell});
+      if (s > best_score || (s == best_score && g.cell == previous_goal_)) {
+        best = g.cell;
+        best_score = s;
+      }
+    }
+  }
+  for (const int i : field_.order()) {
+    if (first_cluster >= 0) break;  // increasing distance: ties already favour the nearer cell
     // The agent's own cell is never a goal (after sensing it cannot be a frontier anyway, but a
     // predicted map may leave it so).
     if (field_.distance(i) == 0) continue;

@@ -15,12 +15,28 @@
 // `all_cells` scores every reachable known free cell, not only frontier cells (a cell one step back from
 // the frontier often sees more), and `path_gain_top_k` re-ranks the best goals by the unknown cells the
 // rays would cross from every cell of the path to them, so a goal whose path itself explores wins.
+// `tour_cluster_size` > 0 adds a global tour over the frontier (the FUEL / TARE idea), against the greedy
+// rule's habit of leaving small pockets behind and walking back for them at the end:
+//  - the reachable frontier cells are grouped into clusters of at most tour_cluster_size 8-connected cells
+//    (grown in order of distance from the agent), and every unknown cell is given to the cluster it is
+//    nearest to through unknown cells (4-connected flood from the frontier);
+//  - a cluster's gain is the most of its unknown cells one reachable cell's rays would cross; clusters
+//    with a gain under tour_min_gain stay out of the tour while any other cluster is left;
+//  - the clusters are ordered by a short open tour from the agent (nearest neighbour, then 2-opt), with
+//    the shortest-path steps between clusters (nearest cells) as the edge costs;
+//  - the goal is the cost-utility best cell among those whose rays reach the tour's first cluster, scored
+//    by that cluster's cells alone (then re-ranked by path gain as above), and the planner commits to it
+//    (as `commit`) until it is reached or would expose nothing: re-choosing every step made the tour flip
+//    between two clusters and stall on some tuning maps.
+// The tour is off by default: on the d1 tuning maps it took more steps than the greedy rule
+// (docs/RESULTS.md, "Global tour").
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
 // dithering between equal goals. The planner gives up (nullopt) only when no frontier is reachable.
 //
 // lambda and the form are tuned on training maps (tools: `surveyor tune-frontier`), see docs/RESULTS.md.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,15 +52,19 @@ enum class CostUtilityForm { kLinear, kExp, kRate };
 struct FrontierConfig {
   FrontierMode mode = FrontierMode::kCostUtility;
   CostUtilityForm form = CostUtilityForm::kExp;
-  double lambda = 0.3;       // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
-  bool commit = false;       // keep the goal until reached or worthless instead of re-choosing every step
-  bool all_cells = true;     // candidates: every reachable known free cell (next-best-view), not just frontiers
-  int path_gain_top_k = 32;  // re-rank this many best goals by the cells their whole path would expose
+  double lambda = 0.3;        // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
+  bool commit = false;        // keep the goal until reached or worthless instead of re-choosing every step
+  bool all_cells = true;      // candidates: every reachable known free cell (next-best-view), not just frontiers
+  int path_gain_top_k = 32;   // re-rank this many best goals by the cells their whole path would expose
+  int tour_cluster_size = 0;  // > 0: head for the first frontier cluster of a global tour (clusters this big)
+  int tour_min_gain = 1;      // tour: clusters whose best cell exposes fewer of their cells wait till last
 };
 
 class FrontierPlanner final : public Planner {
  public:
-  explicit FrontierPlanner(const FrontierConfig& config) : config_(config) {}
+  // Throws std::invalid_argument for a negative lambda, path_gain_top_k or tour_cluster_size, or a
+  // tour_min_gain under 1.
+  explicit FrontierPlanner(const FrontierConfig& config);
 
   [[nodiscard]] std::string name() const override;
   void reset() override { previous_goal_ = -1; }
@@ -60,10 +80,19 @@ class FrontierPlanner final : public Planner {
   void begin_count(const sim::KnowledgeMap& k);      // starts a fresh "each cell once" count
   int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
   int path_utility(const PlannerInput& input, int goal);
+  // Tour mode: builds clusters_, labels unknown cells, and returns the first cluster of the tour (-1: none).
+  int tour_first_cluster(const PlannerInput& input);
+  void build_clusters(const sim::KnowledgeMap& k);
+  void order_tour(int n);
 
   struct Candidate {
     double score;
     int cell;
+  };
+  struct ClusterGain {  // tour mode: a candidate cell's rays would cross `gain` unknown cells of `cluster`
+    int cell;
+    int cluster;
+    int gain;
   };
 
   FrontierConfig config_;
@@ -73,6 +102,19 @@ class FrontierPlanner final : public Planner {
   std::vector<Candidate> candidates_;
   std::vector<int> path_;
   int previous_goal_ = -1;
+
+  // Tour mode buffers (reused between steps).
+  std::vector<int> cluster_of_;               // per cell: frontier cluster of a frontier cell or unknown cell
+  std::vector<std::vector<int>> clusters_;    // frontier cells of each cluster
+  std::vector<int> cluster_gain_;             // best single-cell gain of each cluster
+  std::vector<int> count_;                    // per cluster scratch count
+  std::vector<int> touched_;                  // clusters counted by the current candidate
+  std::vector<DistanceField> cluster_field_;  // distances from each cluster's cells
+  std::vector<int> tour_nodes_;               // clusters in the tour, in order
+  std::vector<std::int32_t> edge_;            // [n * n] cluster-to-cluster steps
+  std::vector<std::int32_t> start_edge_;      // [n] agent-to-cluster steps
+  std::vector<int> queue_;
+  std::vector<ClusterGain> gains_;  // every (candidate, cluster) pair with a gain, candidates by distance
 };
 
 }  // namespace surveyor::planning

@@ -22,13 +22,22 @@ bool known_move_allowed(const sim::KnowledgeMap& k, Cell from, int action) {
 }  // namespace
 
 void DistanceField::compute(const sim::KnowledgeMap& knowledge, Cell from) {
+  single_.assign(1, from.y * knowledge.width() + from.x);
+  compute_multi(knowledge, single_);
   from_ = from;
+}
+
+void DistanceField::compute_multi(const sim::KnowledgeMap& knowledge, const std::vector<int>& sources) {
+  if (sources.empty()) throw std::logic_error("DistanceField: no source cell");
   const int w = knowledge.width();
+  from_ = Cell{sources.front() % w, sources.front() / w};
   dist_.assign(static_cast<std::size_t>(w * knowledge.height()), kUnreachable);
   order_.clear();
-  const int start = from.y * w + from.x;
-  dist_[static_cast<std::size_t>(start)] = 0;
-  order_.push_back(start);
+  for (const int start : sources) {
+    if (dist_[static_cast<std::size_t>(start)] == 0) continue;
+    dist_[static_cast<std::size_t>(start)] = 0;
+    order_.push_back(start);
+  }
   for (std::size_t head = 0; head < order_.size(); ++head) {
     const int i = order_[head];
     const Cell c{i % w, i / w};

@@ -17,6 +17,9 @@ class DistanceField {
 
   // Recomputes distances from `from`; buffers are reused between calls.
   void compute(const sim::KnowledgeMap& knowledge, Cell from);
+  // Distances to the nearest of several source cells (indices of known free cells, at least one). The
+  // path functions below need a single-source field.
+  void compute_multi(const sim::KnowledgeMap& knowledge, const std::vector<int>& sources);
 
   [[nodiscard]] std::int32_t distance(int i) const { return dist_[static_cast<std::size_t>(i)]; }
   // Cells in order of increasing distance (BFS order), `from` first.
@@ -32,6 +35,7 @@ class DistanceField {
   void walk_back(const sim::KnowledgeMap& knowledge, Cell goal, OnStep&& on_step) const;
 
   Cell from_;
+  std::vector<int> single_;  // compute()'s one source
   std::vector<std::int32_t> dist_;
   std::vector<int> order_;
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,18 +71,65 @@ Episode run(FrontierPlanner& planner, const Map& map, double target) {
   return e;
 }
 
+FrontierConfig tour_config(int cluster_size, int min_gain) {
+  FrontierConfig c;
+  c.tour_cluster_size = cluster_size;
+  c.tour_min_gain = min_gain;
+  return c;
+}
+
 TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
-  for (const FrontierMode mode : {FrontierMode::kNearest, FrontierMode::kCostUtility}) {
+  std::vector<FrontierConfig> configs{FrontierConfig{FrontierMode::kNearest, CostUtilityForm::kExp, 0.3},
+                                      FrontierConfig{FrontierMode::kCostUtility, CostUtilityForm::kExp, 0.3},
+                                      tour_config(1, 1), tour_config(8, 1), tour_config(16, 12)};
+  for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
       const Map map = rooms_map(seed);
       ASSERT_TRUE(all_free_cells_reachable(map));
-      FrontierPlanner planner(FrontierConfig{mode, CostUtilityForm::kExp, 0.3});
-      const Episode e = run(planner, map, 0.98);
-      EXPECT_TRUE(e.success) << planner.name() << " seed " << seed;
-      EXPECT_EQ(e.collisions, 0) << planner.name() << " seed " << seed;
-      EXPECT_LE(e.steps, 400);
+      FrontierPlanner planner(config);
+      // 100% too for the cost-utility configs (next-best-view candidates see inside wall corners that no
+      // frontier cell borders, so nearest frontier can stop short of 100%).
+      for (const double target : {0.98, 1.0}) {
+        if (target == 1.0 && config.mode == FrontierMode::kNearest) continue;
+        const Episode e = run(planner, map, target);
+        EXPECT_TRUE(e.success) << planner.name() << " seed " << seed << " target " << target;
+        EXPECT_EQ(e.collisions, 0) << planner.name() << " seed " << seed;
+        EXPECT_LE(e.steps, 400);
+      }
     }
   }
+}
+
+TEST(FrontierPlanner, RejectsBadConfig) {
+  FrontierConfig c;
+  c.lambda = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.tour_cluster_size = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.tour_min_gain = 0;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.path_gain_top_k = -2;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+}
+
+TEST(DistanceField, MultiSourceGivesTheDistanceToTheNearestSource) {
+  const Map map = testing::empty_room(9, 1);  // free cells (1..9, 1)
+  sim::EnvConfig c;
+  c.target_exposure = 1.0;
+  sim::MappingEnv env(c);
+  env.reset(map);  // range 20: the whole corridor is known
+  DistanceField f;
+  f.compute_multi(env.knowledge(), {map.index(2, 1), map.index(8, 1), map.index(2, 1)});
+  EXPECT_EQ(f.distance(map.index(1, 1)), 1);
+  EXPECT_EQ(f.distance(map.index(2, 1)), 0);
+  EXPECT_EQ(f.distance(map.index(5, 1)), 3);
+  EXPECT_EQ(f.distance(map.index(6, 1)), 2);
+  EXPECT_EQ(f.distance(map.index(9, 1)), 1);
+  EXPECT_EQ(f.order().size(), 9U);
+  EXPECT_THROW(f.compute_multi(env.knowledge(), {}), std::logic_error);
 }
 
 TEST(FrontierPlanner, GivesUpOnlyWhenNothingReachableIsUnknown) {
