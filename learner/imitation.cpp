@@ -38,6 +38,7 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
   const int n = envs.num_envs();
   const auto un = static_cast<std::size_t>(n);
   std::vector<std::unique_ptr<planning::FrontierPlanner>> planners;
+  planners.reserve(un);
   for (int i = 0; i < n; ++i)
     planners.push_back(std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}));
   const int steps = static_cast<int>((config.bc_steps + n - 1) / n);
