@@ -77,6 +77,8 @@ class Subprocess {
     return std::nullopt;
   }
 
+  [[nodiscard]] pid_t pid() const { return pid_; }  // 0 once reaped
+
   void kill(int signal) const {
     if (pid_ > 0) ::kill(pid_, signal);
   }
