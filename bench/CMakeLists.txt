@@ -26,3 +26,26 @@ add_executable(surveyor_bench_nn nn_bench.cpp)
 surveyor_target_defaults(surveyor_bench_nn)
 target_link_libraries(surveyor_bench_nn PRIVATE surveyor_nn_workloads benchmark::benchmark)
 
+# The learner under a flood of valid chunks (issue 5: memory must stay bounded): a real surveyor-learner on
+# deploy/configs/ppo_d1_98.yaml (64x64 observations, 4 envs x 128 steps per chunk, as `launch --actors 4`),
+# flooded for 15 s from 4 actor ids. Fails if its peak RSS passes 800 MB (it stays near 215 MB; before the
+# bounded drain of learner/distributed_learner.cpp it reached 2.8 GB with no update in 15 s), if the flood is
+# not at least 5x what it trains on (it is 15-18x), if fewer than 3 updates run or if a chunk is rejected.
+# Bad arguments exit 64 with a message naming the option and value.
+if(SURVEYOR_BUILD_TESTS)
+  set(_bench_env "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+  add_test(NAME TransportBench.LearnerMemoryBoundedUnderFlood
+           COMMAND surveyor_transport_bench flood --learner $<TARGET_FILE:surveyor-learner> --seconds 15 --actors 4
+                   --config ${PROJECT_SOURCE_DIR}/deploy/configs/ppo_d1_98.yaml --bc_steps=0
+                   --total_env_steps=100000000 --actor_envs=4 --checkpoint_every=0
+                   --max-rss-mb 800 --min-flood-ratio 5 --min-updates 3)
+  add_test(NAME TransportBench.BadArgumentsAreNamed
+           COMMAND sh -c "$<TARGET_FILE:surveyor_transport_bench> weights --actors 0; test $? -eq 64 &&
+                   $<TARGET_FILE:surveyor_transport_bench> weights --actors 2 --mb 1 --config x.yaml; test $? -eq 64 &&
+                   $<TARGET_FILE:surveyor_transport_bench> flood --seconds 5; test $? -eq 64 &&
+                   $<TARGET_FILE:surveyor_transport_bench> weights --count ten; test $? -eq 64")
+  set_tests_properties(TransportBench.LearnerMemoryBoundedUnderFlood TransportBench.BadArgumentsAreNamed
+                       PROPERTIES ENVIRONMENT "${_bench_env}" TIMEOUT 120)
+  set_tests_properties(TransportBench.BadArgumentsAreNamed PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--actors '0': expected a whole number in \\[1, 64\\].*exclude each other.*flood needs --learner.*--count 'ten'")
+endif()

@@ -225,22 +225,27 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   // trajectory_max_samples wait here; beyond that the oldest are dropped (counted).
   std::deque<wire::TrajectoryChunk> backlog;
   const auto backlog_limit = static_cast<std::size_t>(limits.max_samples);
+  // Trimmed after every take, and at most two backlogs' worth taken per call: a writer that ignores the
+  // actors' per-version cap (a flood) refills the reader as fast as it is emptied, and the untrimmed loop
+  // "until the reader is empty" it replaces then ran for seconds holding every chunk (3,000 chunks, RSS
+  // 1.7 GB after 8 s, no update: bench/transport_bench.cpp flood, docs/BENCHMARKS.md).
   auto drain = [&] {
-    bool added = false;
+    std::size_t taken = 0;
     for (;;) {
       const std::size_t n = chunk_reader->take_into(pool, 32);
       for (std::size_t i = 0; i < n; ++i) backlog.push_back(std::move(pool[i]));
-      added = added || n > 0;
-      if (n < 32) break;
-    }
-    if (!added) return;
-    std::stable_sort(backlog.begin(), backlog.end(),
-                     [](const wire::TrajectoryChunk& x, const wire::TrajectoryChunk& y) {
-                       return x.policy_version > y.policy_version;
-                     });
-    while (backlog.size() > backlog_limit) {
-      backlog.pop_back();
-      intake.drop_unoffered();
+      taken += n;
+      if (n > 0) {
+        std::stable_sort(backlog.begin(), backlog.end(),
+                         [](const wire::TrajectoryChunk& x, const wire::TrajectoryChunk& y) {
+                           return x.policy_version > y.policy_version;
+                         });
+        while (backlog.size() > backlog_limit) {
+          backlog.pop_back();
+          intake.drop_unoffered();
+        }
+      }
+      if (n < 32 || taken >= 2 * backlog_limit) break;
     }
   };
   std::vector<rl::RolloutChunk> batch;
