@@ -54,6 +54,7 @@ ActorResult run_actor(const ActorOptions& o) {
   dds::Reader<wire::WeightsTopic> weights_reader(run, dds::weights_qos());
   dds::Writer<wire::TrajectoryTopic> chunk_writer(run, dds::trajectory_qos(learner::trajectory_limits(rc)));
   dds::Writer<wire::ActorStatusTopic> heartbeat_writer(run, dds::status_qos());
+  dds::Reader<wire::LearnerStatusTopic> learner_status_reader(run, dds::status_qos());
 
   ActorResult result;
   wire::ActorStatus heartbeat{o.actor_id, static_cast<std::int32_t>(::getpid()), host_name(), 0, 0, 0.0F, 0};
@@ -61,11 +62,20 @@ ActorResult run_actor(const ActorOptions& o) {
   auto last_heartbeat = Clock::now() - std::chrono::hours(1);
   auto learner_seen = Clock::now();  // start counts as "seen": the learner may come up after the actor
   bool have_weights = false;
-  // Chunks sent with the weights loaded last. At most one learner batch per version: an actor that runs
-  // further ahead of a busy learner only queues chunks that are stale by the time they are trained on (and
-  // takes CPU from the learner on a shared host); it waits for the next version instead. Any new weights
-  // sample starts a new count, also an older version (a learner resumed from a checkpoint).
-  const auto per_version = static_cast<std::uint64_t>(learner::chunks_per_batch(rc));
+  // Chunks sent with the weights loaded last. At most this actor's share of one learner batch per version:
+  // an actor that runs further ahead of a busy learner only queues chunks that the learner drops as stale
+  // (and takes CPU from the learner on a shared host); it waits for the next version instead. The share is
+  // chunks_per_batch / the actors alive in the learner's last status (the whole batch before the first
+  // status, or alone): with the whole batch per actor, 4 actors collected 4x what the learner trains on and
+  // 72% of their chunks were dropped (docs/BENCHMARKS.md, "Distributed training"). When an actor dies the
+  // learner's alive count falls within the liveliness lease and the others' share grows, so a batch always
+  // fills. Any new weights sample starts a new count, also an older version (a resumed learner).
+  const auto per_batch = static_cast<std::uint64_t>(learner::chunks_per_batch(rc));
+  std::uint64_t actors_alive = 0;  // from LearnerStatus; 0 = not heard yet
+  auto per_version = [&] {
+    const std::uint64_t n = std::max<std::uint64_t>(actors_alive, 1);
+    return (per_batch + n - 1) / n;
+  };
   std::uint64_t sent_with_version = 0;
   auto stop_requested = [&] { return o.stop != nullptr && o.stop->load(); };
 
@@ -87,6 +97,7 @@ ActorResult run_actor(const ActorOptions& o) {
     return seconds_since(learner_seen) < rc.dist.learner_timeout_seconds;
   };
   auto take_weights = [&] {
+    for (const wire::LearnerStatus& st : learner_status_reader.take_all()) actors_alive = st.actors_alive;
     for (const wire::PolicyWeights& w : weights_reader.take_all()) {
       if (auto bad = wire::validate_weights(w)) {
         spdlog::warn("actor '{}': ignored weights v{}: {} ({})", o.actor_id, w.version, wire::to_string(bad->reason),
@@ -115,7 +126,7 @@ ActorResult run_actor(const ActorOptions& o) {
       break;
     }
     send_heartbeat(false);
-    if (!have_weights || sent_with_version >= per_version) {
+    if (!have_weights || sent_with_version >= per_version()) {
       (void)weights_reader.wait_for_data(std::chrono::milliseconds(100));
       continue;
     }
