@@ -29,7 +29,7 @@ target_link_libraries(surveyor_bench_nn PRIVATE surveyor_nn_workloads benchmark:
 # The learner under a flood of valid chunks (issue 5: memory must stay bounded): a real surveyor-learner on
 # deploy/configs/ppo_d1_98.yaml (64x64 observations, 4 envs x 128 steps per chunk, as `launch --actors 4`),
 # flooded for 15 s from 4 actor ids. Fails if its peak RSS passes 800 MB (it stays near 215 MB; before the
-# bounded drain of learner/distributed_learner.cpp it reached 2.8 GB with no update in 15 s), if the flood is
+# bounded drain of learner/distributed_learner.cpp it reached 2.6-2.8 GB with 0-2 updates), if the flood is
 # not at least 5x what it trains on (it is 15-18x), if fewer than 3 updates run or if a chunk is rejected.
 # Bad arguments exit 64 with a message naming the option and value.
 if(SURVEYOR_BUILD_TESTS)
