@@ -518,7 +518,14 @@ int flood(const Args& a) {
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::this_thread::sleep_for(1500ms);  // the last status
   for (const auto& st : statuses.take_all()) status = st;
+  // Stop as launch does: SIGTERM, then SIGKILL after a grace period (a learner that does not stop is a failure).
   learner_process.kill(SIGTERM);
+  bool stopped = false;
+  for (int i = 0; i < 300 && !stopped; ++i) {
+    std::this_thread::sleep_for(100ms);
+    stopped = vm_rss_mb(pid) < 0;  // exited (a zombie has no VmRSS)
+  }
+  if (!stopped) learner_process.kill(SIGKILL);
   const int exit_status = learner_process.wait();
   const std::uint64_t updates = status.update - (have_status ? first_status.update : 0);
   const double ratio =
@@ -537,6 +544,7 @@ int flood(const Args& a) {
     rc_out = 1;
   };
   if (learner_gone) fail(fmt::format("the learner died during the flood; see {}", log.string()));
+  if (!stopped) fail(fmt::format("the learner did not exit within 30 s of SIGTERM (killed); see {}", log.string()));
   if (a.max_rss_mb > 0 && rss_peak > a.max_rss_mb)
     fail(fmt::format("peak RSS {:.1f} MB > --max-rss-mb {:.1f}", rss_peak, a.max_rss_mb));
   if (a.min_flood_ratio > 0 && ratio < a.min_flood_ratio)
