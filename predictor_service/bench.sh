@@ -20,7 +20,7 @@ for batching in "1 0" "16 2"; do
     n=$requests
     ((clients > 1)) && n=$((requests / 2))
     echo -n "{\"max_batch\": $max_batch, \"max_wait_ms\": $max_wait, \"result\": "
-    "$bin/surveyor-predictor-bench --run "$run" --clients "$clients" --requests "$n" --warmup 10 \
+    "$bin/surveyor-predictor-bench" --run "$run" --clients "$clients" --requests "$n" --warmup 10 \
       --timeout-ms 20000 | tr -d '\n'
     echo "}"
   done

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 #include <fmt/format.h>
@@ -220,8 +221,18 @@ void PredictorService::run(const std::atomic<bool>& stop) {
   auto next_stats = Clock::now() + options_.stats_interval;
   std::vector<Pending> pending;
   std::vector<wire::PredictReply> replies;
+  // Clients seen in the last second: each sends one request at a time, so once every recently active
+  // client has a request pending, waiting longer cannot grow the batch (a lone client never waits).
+  std::unordered_map<std::string, Clock::time_point> last_seen;
+  const auto active_clients = [&](Clock::time_point t) {
+    std::erase_if(last_seen, [&](const auto& entry) { return t - entry.second > std::chrono::seconds{1}; });
+    return std::max<std::size_t>(1, last_seen.size());
+  };
   const auto take = [&](Clock::time_point t) {
-    for (wire::PredictRequest& r : dds_->requests.take_all()) pending.push_back({std::move(r), t});
+    for (wire::PredictRequest& r : dds_->requests.take_all()) {
+      if (r.client_id.size() <= wire::kMaxIdLength) last_seen[r.client_id] = t;
+      pending.push_back({std::move(r), t});
+    }
   };
   while (!stop.load()) {
     auto now = Clock::now();
@@ -232,8 +243,9 @@ void PredictorService::run(const std::atomic<bool>& stop) {
       take(Clock::now());
       // Collect more of the same burst for up to max_wait after the first request (batching).
       const auto deadline = Clock::now() + options_.max_wait;
-      while (!pending.empty() && options_.limits.max_batch > 1 &&
-             pending.size() < static_cast<std::size_t>(options_.limits.max_batch)) {
+      const std::size_t want =
+          std::min(static_cast<std::size_t>(options_.limits.max_batch), active_clients(Clock::now()));
+      while (!pending.empty() && pending.size() < want) {
         now = Clock::now();
         if (now >= deadline || !dds_->requests.wait_for_data(deadline - now)) break;
         take(Clock::now());

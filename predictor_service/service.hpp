@@ -7,7 +7,8 @@
 //
 // Requests (wire::PredictRequest on PredictRequestTopic in the run's partition) are validated, the ones of
 // the same map size taken within max_wait of the first are answered by one predict_batch forward pass (at
-// most max_batch maps each), and each gets a wire::PredictReply: probabilities quantized to octets, the
+// most max_batch maps each; the wait ends early once every client active in the last second has a request
+// pending, so a lone client never waits), and each gets a wire::PredictReply: probabilities quantized to octets, the
 // model version and the service time. A malformed or oversized request gets a PREDICT_BAD_REQUEST reply
 // with the reason, is counted and logged, and changes nothing else. The checkpoint file is watched (mtime
 // and size, every reload_interval): a changed file is loaded and model_version bumped; a file that fails to
@@ -41,7 +42,7 @@ struct ServiceOptions {
   std::filesystem::path checkpoint{};
   std::string run = "default";
   BatchLimits limits{};
-  std::chrono::microseconds max_wait{2000};  // how long the first request of a batch waits for more
+  std::chrono::microseconds max_wait{2000};  // how long the first request of a batch may wait for more
   int threads = 1;                           // threads of the forward pass
   std::chrono::milliseconds reload_interval{1000};
   std::chrono::milliseconds stats_interval{10000};  // 0: no periodic stats line
