@@ -20,7 +20,10 @@ bool wait_for_status(dds_entity_t entity, std::uint32_t status_mask, const std::
     check(dds_take_status(entity, &changed, status_mask), "take status");
     if (holds()) return true;
     const dds_return_t n = check(dds_waitset_wait_until(waitset.get(), nullptr, 0, deadline), "status wait");
-    if (n == 0) return holds();  // deadline passed
+    // n == 0: the deadline passed. Also stop at the deadline when the waitset keeps firing for a status
+    // outside status_mask that nobody takes (seen: a client's wait for a predictor service spun past its
+    // timeout with parallel tests loading the host).
+    if (n == 0 || dds_time() >= deadline) return holds();
   }
 }
 
