@@ -252,6 +252,7 @@ int weights_learner(const Args& a) {
   const dds::RunScope scope(participant, a.run);
   dds::Writer<wire::WeightsTopic> writer(scope, dds::weights_qos());
   std::vector<std::unique_ptr<surveyor::dds::testing::Subprocess>> actors;
+  actors.reserve(static_cast<std::size_t>(a.actors));
   for (int i = 0; i < a.actors; ++i)
     actors.push_back(std::make_unique<surveyor::dds::testing::Subprocess>(weights_child_argv(a, i)));
   for (auto& actor : actors)
@@ -466,6 +467,7 @@ int flood(const Args& a) {
   const double chunk_mb =
       static_cast<double>(chunk.observations.size() + chunk.transitions() * 14 + chunk.num_envs * 4) / 1e6;
   std::vector<std::string> ids;
+  ids.reserve(static_cast<std::size_t>(a.actors));
   for (int i = 0; i < a.actors; ++i) ids.push_back(fmt::format("flood-{}", i));
   std::vector<std::uint64_t> seq(ids.size(), 0);
   wire::LearnerStatus status, first_status;

@@ -5,6 +5,7 @@
 // throughput (answered requests per second, all clients together) and timeouts. bench.sh runs the grid.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <thread>
@@ -37,7 +38,7 @@ std::vector<std::uint8_t> bench_map(int width, int height, std::uint32_t seed) {
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  const auto i = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
   return v[std::min(i, v.size() - 1)];
 }
 
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   }
   try {
     std::vector<std::unique_ptr<predictor_service::PredictorClient>> pool;
+    pool.reserve(static_cast<std::size_t>(clients));
     for (int c = 0; c < clients; ++c) {
       pool.push_back(std::make_unique<predictor_service::PredictorClient>(
           predictor_service::ClientOptions{.run = run, .timeout = std::chrono::milliseconds(timeout_ms)}));
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
     const auto cells = bench_map(width, height, 7);
     // Warm-up (discovery, first allocations), then all clients start the timed part together.
     std::vector<std::thread> threads;
+    threads.reserve(static_cast<std::size_t>(clients));
     for (int c = 0; c < clients; ++c) {
       threads.emplace_back([&, c] {
         for (int i = 0; i < warmup; ++i) (void)pool[static_cast<std::size_t>(c)]->try_predict(cells, width, height);

@@ -117,6 +117,7 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
     learner.argv().insert(learner.argv().end(), {"--init-from", o.init_from});
   }
   std::vector<std::unique_ptr<Child>> actors;
+  actors.reserve(static_cast<std::size_t>(o.actors));
   for (int i = 0; i < o.actors; ++i) {
     actors.push_back(std::make_unique<Child>(
         fmt::format("actor-{}", i),

@@ -73,7 +73,7 @@ std::string describe_wait_status(int status) {
   return fmt::format("status {}", status);
 }
 
-void stop_all(std::vector<Child*> children, std::chrono::milliseconds grace) {
+void stop_all(const std::vector<Child*>& children, std::chrono::milliseconds grace) {
   for (Child* c : children) c->signal(SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + grace;
   for (;;) {

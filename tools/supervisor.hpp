@@ -43,6 +43,6 @@ class Child {
 [[nodiscard]] std::string describe_wait_status(int status);
 
 // Sends SIGTERM to every running child, waits up to `grace` for them, then SIGKILLs and reaps the rest.
-void stop_all(std::vector<Child*> children, std::chrono::milliseconds grace);
+void stop_all(const std::vector<Child*>& children, std::chrono::milliseconds grace);
 
 }  // namespace surveyor::tools

@@ -24,7 +24,7 @@ PredictedFrontierPlanner::PredictedFrontierPlanner(Synthesizer synthesizer, cons
   }
 }
 
-PredictedFrontierPlanner::PredictedFrontierPlanner(std::shared_ptr<Predictor> predictor,
+PredictedFrontierPlanner::PredictedFrontierPlanner(const std::shared_ptr<Predictor>& predictor,
                                                    const PredictedPlannerConfig& config, std::string label)
     : PredictedFrontierPlanner([predictor](std::span<const std::uint8_t> cells, int width,
                                            int height) { return predictor->synthesize(cells, width, height); },

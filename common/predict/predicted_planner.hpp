@@ -50,7 +50,7 @@ class PredictedFrontierPlanner final : public planning::Planner, public planning
   // `label` names the predictor in name(). Throws std::invalid_argument when predict_every_cells < 1.
   PredictedFrontierPlanner(Synthesizer synthesizer, const PredictedPlannerConfig& config, std::string label);
   // With a Predictor (owned by the planner: one per thread).
-  PredictedFrontierPlanner(std::shared_ptr<Predictor> predictor, const PredictedPlannerConfig& config,
+  PredictedFrontierPlanner(const std::shared_ptr<Predictor>& predictor, const PredictedPlannerConfig& config,
                            std::string label);
 
   [[nodiscard]] std::string name() const override;

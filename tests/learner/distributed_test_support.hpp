@@ -61,7 +61,7 @@ inline std::filesystem::path write_test_maps(const TempDir& dir) {
   maps::MapSet set;
   set.source = "tests: empty rooms";
   set.maps = {empty_room(18, 12), empty_room(10, 25)};
-  const auto path = dir.file("rooms.mapset");
+  auto path = dir.file("rooms.mapset");
   maps::write_map_set(path, set);
   return path;
 }
@@ -83,7 +83,8 @@ class TestRun {
   [[nodiscard]] const learner::RunConfig& config() const { return config_; }
   [[nodiscard]] const std::filesystem::path& maps() const { return maps_; }
 
-  std::unique_ptr<ChildProcess> learner(std::vector<std::string> extra = {}, std::string log = "learner.log") const {
+  std::unique_ptr<ChildProcess> learner(const std::vector<std::string>& extra = {},
+                                        const std::string& log = "learner.log") const {
     std::vector<std::string> argv{bin("surveyor-learner"), "--run", run_, "--run-dir", run_dir().string(), "--config",
                                   config_file_.string()};
     argv.insert(argv.end(), extra.begin(), extra.end());

@@ -2,6 +2,7 @@
 // bad input exits 1 with a message naming the file or the option.
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,7 +17,7 @@ using testing::run_surveyor;
 using testing::TempDir;
 
 std::string make_set(const TempDir& dir, int count) {
-  const std::string set = dir.file("d2.maps").string();
+  std::string set = dir.file("d2.maps").string();
   EXPECT_EQ(run_surveyor(dir, "maps generate --kind d2 --count " + std::to_string(count) + " --seed 1000 --out " + set)
                 .exit_code,
             0);
@@ -27,9 +28,9 @@ TEST(EvalCli, RunsPlannersWritesJsonAndPathsAndCompares) {
   TempDir dir;
   const std::string set = make_set(dir, 3);
   for (const std::string planner : {"frontier", "nearest"}) {
-    const auto r =
-        run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --target 0.85 --json " +
-                              dir.file(planner + ".json").string() + " --paths " + dir.file("paths").string());
+    const std::string args = fmt::format("eval --maps {} --planner {} --target 0.85 --json {} --paths {}", set, planner,
+                                         dir.file(planner + ".json").string(), dir.file("paths").string());
+    const auto r = run_surveyor(dir, args);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("success"), std::string::npos);
   }

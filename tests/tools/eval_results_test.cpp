@@ -5,7 +5,7 @@
 namespace surveyor::tools {
 namespace {
 
-EvalRun make_run(std::string planner, std::vector<std::pair<int, bool>> episodes) {
+EvalRun make_run(std::string planner, const std::vector<std::pair<int, bool>>& episodes) {
   EvalRun run;
   run.planner = std::move(planner);
   run.map_set = "set.mapset";

@@ -133,7 +133,7 @@ double prior_baseline_on_unknown_cells(const SyntheticMaps& train, const Synthet
   const auto n = static_cast<std::size_t>(cells);
   std::vector<double> prior(n, 0.0);
   for (std::size_t i = 0; i < train.truth.size(); ++i) prior[i % n] += train.truth[i];
-  const double count = static_cast<double>(train.truth.size() / n);
+  const double count = static_cast<double>(train.truth.size()) / static_cast<double>(n);  // maps in `train`
   double sum = 0.0;
   int unknown = 0;
   for (std::size_t i = 0; i < valid.truth.size(); ++i) {

@@ -100,7 +100,7 @@ TEST(VecEnv, SnapshotRestoreContinuesBitForBit) {
 TEST(VecEnv, RestoreNamesWhatDoesNotFit) {
   const std::vector<Map> maps{testing::empty_room(12, 10)};
   VecEnv env(small_config(), maps);
-  auto expect_error = [&](VecEnvSnapshot s, const std::string& needle) {
+  auto expect_error = [&](const VecEnvSnapshot& s, const std::string& needle) {
     try {
       env.restore(s);
       FAIL() << "accepted a snapshot with " << needle;
