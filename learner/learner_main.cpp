@@ -79,12 +79,7 @@ int main(int argc, char** argv) {
       }
     }
     if (o.resume_from.empty()) {
-      o.init_from = init_from;
-      if (o.config.ppo.bc_steps > 0 && init_from.empty() && o.maps.empty()) {
-        throw std::runtime_error(fmt::format(
-            "bc_steps {}: the imitation warm start runs in the learner and needs --maps FILE (or set bc_steps: 0)",
-            o.config.ppo.bc_steps));
-      }
+      o.init_from = init_from;  // start_policy refuses bc_steps > 0 without --maps
     } else if (!init_from.empty()) {
       spdlog::info("--init-from {} ignored: resuming {}", init_from, o.resume_from.string());
     }

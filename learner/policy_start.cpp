@@ -26,7 +26,8 @@ StartedPolicy start_policy(const PpoConfig& config, const std::filesystem::path&
   if (config.bc_steps <= 0) return started;
   if (maps.empty()) {
     throw std::invalid_argument(
-        fmt::format("bc_steps {}: the imitation warm start needs the training maps (surveyor-learner --maps FILE)",
+        fmt::format("bc_steps {}: the imitation warm start needs the training maps (surveyor-learner needs --maps "
+                    "FILE, or set bc_steps: 0)",
                     config.bc_steps));
   }
   const auto t0 = std::chrono::steady_clock::now();
