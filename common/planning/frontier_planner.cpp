@@ -122,32 +122,24 @@ void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
   queue_.clear();
   static constexpr int kDx[4] = {1, -1, 0, 0};
   static constexpr int kDy[4] = {0, 0, 1, -1};
-  for (int id = 0; id < static_cast<int>(clusters_.size()); ++id) {
-    for (const int f : clusters_[static_cast<std::size_t>(id)]) {
-      for (int a = 0; a < 4; ++a) {
-        const int x = f % w + kDx[a];
-        const int y = f / w + kDy[a];
-        if (x < 0 || y < 0 || x >= w || y >= h) continue;
-        const int u = y * w + x;
-        if (k.is_unknown(u) && at(u) == -1) {
-          at(u) = id;
-          queue_.push_back(u);
-        }
-      }
-    }
-  }
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const int c = queue_[head];
+  auto claim_unknown_neighbours = [&](int c, int id) {
     for (int a = 0; a < 4; ++a) {
       const int x = c % w + kDx[a];
       const int y = c / w + kDy[a];
       if (x < 0 || y < 0 || x >= w || y >= h) continue;
       const int u = y * w + x;
       if (k.is_unknown(u) && at(u) == -1) {
-        at(u) = at(c);
+        at(u) = id;
         queue_.push_back(u);
       }
     }
+  };
+  for (int id = 0; id < static_cast<int>(clusters_.size()); ++id) {
+    for (const int f : clusters_[static_cast<std::size_t>(id)]) claim_unknown_neighbours(f, id);
+  }
+  for (std::size_t head = 0; head < queue_.size(); ++head) {
+    const int c = queue_[head];
+    claim_unknown_neighbours(c, at(c));
   }
 }
 
