@@ -65,16 +65,19 @@ ActorResult run_actor(const ActorOptions& o) {
   // Chunks sent with the weights loaded last. At most this actor's share of one learner batch per version:
   // an actor that runs further ahead of a busy learner only queues chunks that the learner drops as stale
   // (and takes CPU from the learner on a shared host); it waits for the next version instead. The share is
-  // chunks_per_batch / the actors alive in the learner's last status (the whole batch before the first
-  // status, or alone): with the whole batch per actor, 4 actors collected 4x what the learner trains on and
+  // chunks_per_batch / the actors alive in the learner's last status (one chunk before the first status, the
+  // whole batch when alone): with the whole batch per actor, 4 actors collected 4x what the learner trains on and
   // 72% of their chunks were dropped (docs/BENCHMARKS.md, "Distributed training"). When an actor dies the
   // learner's alive count falls within the liveliness lease and the others' share grows, so a batch always
   // fills. Any new weights sample starts a new count, also an older version (a resumed learner).
   const auto per_batch = static_cast<std::uint64_t>(learner::chunks_per_batch(rc));
   std::uint64_t actors_alive = 0;  // from LearnerStatus; 0 = not heard yet
+  // Before the learner's first status (or while it counts no actor alive) an actor sends one chunk per
+  // version, not a whole batch: start-up surplus would otherwise wait in the learner's backlog and fill a
+  // later batch at a larger lag. The learner counts an actor alive on its heartbeat or first chunk, so the
+  // share grows to chunks_per_batch / alive within a status period.
   auto per_version = [&] {
-    const std::uint64_t n = std::max<std::uint64_t>(actors_alive, 1);
-    return (per_batch + n - 1) / n;
+    return actors_alive == 0 ? std::uint64_t{1} : (per_batch + actors_alive - 1) / actors_alive;
   };
   std::uint64_t sent_with_version = 0;
   auto stop_requested = [&] { return o.stop != nullptr && o.stop->load(); };
