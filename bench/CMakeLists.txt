@@ -28,15 +28,15 @@ target_link_libraries(surveyor_bench_nn PRIVATE surveyor_nn_workloads benchmark:
 
 # The learner under a flood of valid chunks (issue 5: memory must stay bounded): a real surveyor-learner on
 # deploy/configs/ppo_d1_98.yaml (64x64 observations, 4 envs x 128 steps per chunk, as `launch --actors 4`),
-# flooded for 15 s from 4 actor ids. Fails if its peak RSS passes 800 MB (it stays near 215 MB; before the
+# flooded for 15 s from 4 actor ids (longer, up to 50 s, until an update is seen). Fails if its peak RSS passes 800 MB (it stays near 215 MB; before the
 # bounded drain of learner/distributed_learner.cpp it reached 2.6-2.8 GB with 0-2 updates), if the flood is
-# not at least 5x what it trains on (it is 15-29x), if no update runs during it (the starved learner of a
-# loaded host at nice 15 still runs 1-12) or if a chunk is rejected.
+# not at least 5x what it trains on (it is 15-29x), if no update runs during it, if the learner does not exit
+# within 30 s of SIGTERM, or if a chunk is rejected.
 # Bad arguments exit 64 with a message naming the option and value.
 if(SURVEYOR_BUILD_TESTS)
   set(_bench_env "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   add_test(NAME TransportBench.LearnerMemoryBoundedUnderFlood
-           COMMAND surveyor_transport_bench flood --learner $<TARGET_FILE:surveyor-learner> --seconds 15 --actors 4
+           COMMAND surveyor_transport_bench flood --learner $<TARGET_FILE:surveyor-learner> --seconds 15 --max-seconds 50 --actors 4
                    --config ${PROJECT_SOURCE_DIR}/deploy/configs/ppo_d1_98.yaml --bc_steps=0
                    --total_env_steps=100000000 --actor_envs=4 --checkpoint_every=0
                    --max-rss-mb 800 --min-flood-ratio 5 --min-updates 1)
@@ -44,13 +44,14 @@ if(SURVEYOR_BUILD_TESTS)
            COMMAND sh -c "$<TARGET_FILE:surveyor_transport_bench> weights --actors 0; test $? -eq 64 &&
                    $<TARGET_FILE:surveyor_transport_bench> weights --actors 2 --mb 1 --config x.yaml; test $? -eq 64 &&
                    $<TARGET_FILE:surveyor_transport_bench> flood --seconds 5; test $? -eq 64 &&
-                   $<TARGET_FILE:surveyor_transport_bench> weights --count ten; test $? -eq 64")
+                   $<TARGET_FILE:surveyor_transport_bench> weights --count ten; test $? -eq 64 &&
+                   $<TARGET_FILE:surveyor_transport_bench> flood --seconds 20 --max-seconds 10; test $? -eq 64")
   set_tests_properties(TransportBench.LearnerMemoryBoundedUnderFlood TransportBench.BadArgumentsAreNamed
                        PROPERTIES ENVIRONMENT "${_bench_env}" TIMEOUT 120)
-  # Disabled for now: run at nice 15 on the loaded 2-core host (load 7-10) the starved learner ran 0-1 updates
-  # in the 15 s and then did not exit within 30 s of SIGTERM (memory stayed bounded, 213 MB); at nice 0 it
-  # passes (218 MB, 16x, 12 updates, clean exit). Run it after removing DISABLED, or the flood command of docs/BENCHMARKS.md, until the shutdown under a flood is fixed.
-  set_tests_properties(TransportBench.LearnerMemoryBoundedUnderFlood PROPERTIES DISABLED TRUE)
+  # A starved learner (a loaded host) may not finish an update in 15 s: the flood then goes on until one
+  # update was seen, up to 50 s. Not under the sanitizers: ASan's allocator and shadow memory make the RSS
+  # bound meaningless there.
+  set_tests_properties(TransportBench.LearnerMemoryBoundedUnderFlood PROPERTIES LABELS no_sanitize)
   set_tests_properties(TransportBench.BadArgumentsAreNamed PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--actors '0': expected a whole number in \\[1, 64\\].*exclude each other.*flood needs --learner.*--count 'ten'")
+                       PASS_REGULAR_EXPRESSION "--actors '0': expected a whole number in \\[1, 64\\].*exclude each other.*flood needs --learner.*--count 'ten'.*--max-seconds 10 is less than --seconds 20")
 endif()

@@ -12,8 +12,8 @@
 //       an actor (child process) publishes chunks as fast as back-pressure allows; the learner (this
 //       process) takes them and reports MB/s, samples/s, and gaps or duplicates.
 //
-//   surveyor_transport_bench flood --learner BIN [--seconds 60] [--actors 4] [--config FILE] [--key=value ...]
-//                                  [--max-rss-mb 0] [--min-flood-ratio 0] [--min-updates 0]
+//   surveyor_transport_bench flood --learner BIN [--seconds 60] [--max-seconds S] [--actors 4] [--config FILE]
+//                                  [--key=value ...] [--max-rss-mb 0] [--min-flood-ratio 0] [--min-updates 0]
 //       starts BIN (surveyor-learner) on a private run with the config (plus overrides; bc_steps must be 0),
 //       then publishes valid TrajectoryChunks shaped for that config (actor_envs x num_steps, the config's
 //       observation shape, the learner's current weights version) as fast as the learner's reader takes them,
@@ -21,7 +21,9 @@
 //       (/proc/PID/status) and LearnerStatus every second; reports RSS start / peak / end, chunks sent,
 //       accepted / dropped / rejected and updates. Exit 1 when the peak RSS is over --max-rss-mb, the flood
 //       sent fewer than --min-flood-ratio x the accepted chunks, fewer than --min-updates updates ran during
-//       the flood, or a chunk was rejected (0 = no check).
+//       the flood, or a chunk was rejected (0 = no check). With --max-seconds the flood goes on past --seconds
+//       until --min-updates updates were seen, up to S seconds in all (a starved learner on a loaded host
+//       trains slowly; the memory bound is what is tested, not its speed).
 //
 // Needs CYCLONEDDS_URI (the loopback config); the children inherit it. Bad arguments: a message, exit 64.
 #include <fmt/format.h>
@@ -79,6 +81,7 @@ struct Args {
   std::vector<std::string> overrides;  // --key=value config overrides
   std::string learner;                 // flood: the surveyor-learner binary
   double seconds = 60.0;
+  double max_seconds = 0.0;  // flood: 0 = exactly `seconds`
   double max_rss_mb = 0.0, min_flood_ratio = 0.0;
   int min_updates = 0;
 };
@@ -141,6 +144,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--config") a.config = v;
     else if (k == "--learner") a.learner = v;
     else if (k == "--seconds") a.seconds = number<double>(k, v, 1.0, 86400.0);
+    else if (k == "--max-seconds") a.max_seconds = number<double>(k, v, 1.0, 86400.0);
     else if (k == "--max-rss-mb") a.max_rss_mb = number<double>(k, v, 0.0, 1e6);
     else if (k == "--min-flood-ratio") a.min_flood_ratio = number<double>(k, v, 0.0, 1e6);
     else if (k == "--min-updates") a.min_updates = number<int>(k, v, 0, 1000000);
@@ -149,6 +153,8 @@ Args parse(int argc, char** argv) {
   if (a.take != "loan" && a.take != "prealloc") throw UsageError(fmt::format("--take '{}': loan or prealloc", a.take));
   if (a.mode == "weights" && mb_given && !a.config.empty())
     throw UsageError("weights: --mb and --config exclude each other (--config sizes the weights from the model)");
+  if (a.max_seconds > 0 && a.max_seconds < a.seconds)
+    throw UsageError(fmt::format("--max-seconds {} is less than --seconds {}", a.max_seconds, a.seconds));
   if (a.mode == "flood" && a.learner.empty()) throw UsageError("flood needs --learner (the surveyor-learner binary)");
   if (a.mode == "flood" && !std::filesystem::is_regular_file(a.learner))
     throw UsageError(fmt::format("--learner {}: no such file", a.learner));
@@ -486,7 +492,13 @@ int flood(const Args& a) {
   auto next_sample = t0;
   std::size_t k = 0;
   bool learner_gone = false;
-  while (Clock::now() - t0 < std::chrono::duration<double>(a.seconds)) {
+  auto flood_on = [&] {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (elapsed < a.seconds) return true;
+    const std::uint64_t seen = have_status ? status.update - first_status.update : 0;
+    return elapsed < a.max_seconds && seen < static_cast<std::uint64_t>(a.min_updates);
+  };
+  while (flood_on()) {
     for (const auto& w : weights.take_all()) version = w.version;
     chunk.actor_id = ids[k];
     chunk.chunk_seq = seq[k];

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -157,13 +159,28 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
   dds::WaitSet waitset(participant);
   waitset.attach(chunk_reader->data_condition(), 1);
   waitset.attach(heartbeat_reader.data_condition(), 2);
-  // The trajectory reader is deleted before anything else, also when an exception unwinds: while its history
-  // is full, Cyclone 0.10's receive thread retries the delivery every 10 ms and deleting any other entity
-  // waits for that thread, for ever (cyclonedds PR #161: "delete the offending reader first").
+  // The trajectory reader is deleted before anything else, also when an exception unwinds, and drained
+  // first: while its history is full (a flood, or chunks that piled up during a long update), Cyclone 0.10's
+  // receive thread retries the delivery every 10 ms and deleting any entity, this reader included, waits for
+  // that thread (cyclonedds PR #161; Reader::close). If a writer keeps it full even so, the delete is left
+  // stuck on its own thread and the process ends here: every later dds_delete would wait for ever, and
+  // everything worth keeping (the final checkpoint, the logs) is written before this runs.
+  auto close_chunk_reader = [&chunk_reader] {
+    if (!chunk_reader) return;
+    if (!chunk_reader->close({})) {
+      spdlog::critical(
+          "learner: deleting the trajectory reader did not finish within 5 s (a writer keeps its history full); "
+          "exiting without a clean DDS shutdown (peers see this learner go when its lease expires)");
+      spdlog::default_logger()->flush();
+      std::fflush(nullptr);
+      std::_Exit(0);
+    }
+    chunk_reader.reset();
+  };
   struct DeleteFirst {
-    std::optional<dds::Reader<wire::TrajectoryTopic>>& reader;
-    ~DeleteFirst() { reader.reset(); }
-  } delete_first{chunk_reader};
+    decltype(close_chunk_reader)& close;
+    ~DeleteFirst() { close(); }
+  } delete_first{close_chunk_reader};
 
   // A fresh run starts as train_local's does (init_from, the imitation warm start or the random init). It
   // runs after the DDS entities exist: an imitation warm start takes minutes, and actors that see the
@@ -310,7 +327,14 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     // chunks_per_batch per actor (the actors' cap), which the reader's per-actor limit holds.
     drain();
     const std::span<const rl::RolloutChunk> chunks(batch.data(), batch_chunks);
-    const UpdateMetrics m = learner.update(chunks, counters.updates + 1, total_updates);
+    // A stop during the update abandons it (the policy as before it), so the learner exits within one
+    // minibatch and the final checkpoint is the last whole update; the batch is lost, as in a crash.
+    const UpdateMetrics m = learner.update(chunks, counters.updates + 1, total_updates, stop_requested);
+    if (m.abandoned) {
+      spdlog::info("stop requested during update {}: abandoned it ({} chunks not trained on)", counters.updates + 1,
+                   batch_chunks);
+      break;
+    }
     ++counters.updates;
     ++counters.policy_version;
     counters.env_steps += static_cast<std::int64_t>(batch_transitions);
@@ -367,7 +391,6 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
     if (config.checkpoint_every > 0 && counters.updates % config.checkpoint_every == 0) save();
   }
   result.stopped = stop_requested();
-  chunk_reader.reset();  // no more chunks: actors see the reader go at once
   if (result.final_checkpoint.empty() ||
       result.final_checkpoint.filename() != fmt::format("update_{:07d}.safetensors", counters.updates)) {
     save();
@@ -380,6 +403,7 @@ DistributedLearnerResult run_distributed_learner(const DistributedLearnerOptions
       "learner done: {} updates, {} env steps, chunks accepted {} dropped {} rejected {} ({}), lag histogram [{}]",
       counters.updates, counters.env_steps, intake.accepted(), intake.dropped(), intake.rejects().total(),
       intake.rejects().summary(), fmt::join(intake.total_lag().counts, ", "));
+  close_chunk_reader();  // no more chunks: actors see the reader go at once
   return result;
 }
 

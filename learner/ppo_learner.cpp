@@ -70,7 +70,7 @@ void PpoLearner::gather(std::span<const int> indices) {
 }
 
 UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::int64_t update,
-                                 std::int64_t num_updates) {
+                                 std::int64_t num_updates, const std::function<bool()>& abandon) {
   const std::size_t obs_bytes = static_cast<std::size_t>(policy_->observation().bytes());
   // Flatten every chunk into one batch, with GAE computed per chunk on the scaled rewards.
   std::size_t total = 0;
@@ -105,6 +105,26 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
     offset += n;
   }
 
+  nn::ParameterStore& params = policy_->parameters();
+  const float saved_lr = adam_.lr();
+  const std::int64_t saved_steps = adam_.steps();
+  const nn::Rng saved_rng = rng_;
+  if (abandon) {
+    saved_values_.assign(params.values().begin(), params.values().end());
+    saved_m_.assign(adam_.m().begin(), adam_.m().end());
+    saved_v_.assign(adam_.v().begin(), adam_.v().end());
+  }
+  auto abandoned = [&] {
+    if (!abandon || !abandon()) return false;
+    params.set_values(saved_values_);
+    std::copy(saved_m_.begin(), saved_m_.end(), adam_.m().begin());
+    std::copy(saved_v_.begin(), saved_v_.end(), adam_.v().begin());
+    adam_.set_steps(saved_steps);
+    adam_.set_lr(saved_lr);
+    rng_ = saved_rng;
+    return true;
+  };
+
   UpdateMetrics metrics;
   metrics.explained_variance = explained_variance(values_, returns_);
   const auto lr0 = static_cast<float>(config_.learning_rate);
@@ -117,13 +137,17 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
                                       .norm_adv = config_.norm_adv};
   const std::size_t minibatch = std::max<std::size_t>(1, total / static_cast<std::size_t>(config_.num_minibatches));
   std::vector<int> order(total);
-  nn::ParameterStore& params = policy_->parameters();
   nn::ThreadPool* pool = &policy_->model().graph().pool();
   double grad_norm_sum = 0.0;
   for (int epoch = 0; epoch < config_.update_epochs; ++epoch) {
     std::iota(order.begin(), order.end(), 0);
     for (std::size_t i = total - 1; i > 0; --i) std::swap(order[i], order[rng_.next() % (i + 1)]);  // Fisher-Yates
     for (std::size_t start = 0; start + minibatch <= total; start += minibatch) {
+      if (abandoned()) {
+        UpdateMetrics none;
+        none.abandoned = true;
+        return none;
+      }
       gather(std::span<const int>(order).subspan(start, minibatch));
       const int b = static_cast<int>(minibatch);
       const nn::Tensor& head = policy_->model().forward(mb_obs_, b);

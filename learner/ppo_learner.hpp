@@ -4,6 +4,7 @@
 // It knows nothing of DDS: the local trainer hands it chunks directly, the distributed learner after
 // taking them off the wire.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct UpdateMetrics {
   double grad_norm = 0.0;  // mean pre-clip global norm
   int minibatches = 0;
   int epochs_run = 0;
+  bool abandoned = false;  // `abandon` said stop: nothing of the update was kept (see PpoLearner::update)
 };
 
 class PpoLearner {
@@ -33,7 +35,13 @@ class PpoLearner {
 
   // One PPO update on `chunks` (any number, any T x N each): update number `update` (1-based) of
   // `num_updates`, which anneals the learning rate linearly when anneal_lr (nn::linear_anneal).
-  UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates);
+  // `abandon`, when given, is asked before every minibatch; once it returns true the update stops and the
+  // parameters, the optimiser (moments, step count, rate) and the shuffling RNG are put back as they were
+  // before the call, so a learner told to stop mid-update can save the state after the last whole update and
+  // exit within one minibatch (an update of a starved host takes minutes), and a resume from that state
+  // repeats the abandoned update exactly. The result then has `abandoned` set and no loss figures.
+  UpdateMetrics update(std::span<const rl::RolloutChunk> chunks, std::int64_t update, std::int64_t num_updates,
+                       const std::function<bool()>& abandon = {});
 
   // Continues from a checkpoint's optimiser: copies its moments and step count (same parameter layout).
   void restore_optimizer(const nn::Adam& saved);
@@ -58,6 +66,8 @@ class PpoLearner {
   std::vector<int> mb_actions_;
   std::vector<float> mb_log_probs_, mb_values_, mb_advantages_, mb_returns_;
   nn::Tensor grad_;
+  // The state before an abandonable update, restored if it is abandoned.
+  std::vector<float> saved_values_, saved_m_, saved_v_;
 };
 
 // Fraction of the variance of `returns` that `values` explain: 1 - Var(R - V) / Var(R) (NaN if Var(R) = 0).

@@ -22,6 +22,8 @@ Entity& Entity::operator=(Entity&& other) noexcept {
   return *this;
 }
 
+dds_entity_t Entity::release() noexcept { return std::exchange(handle_, 0); }
+
 void Entity::reset() noexcept {
   const dds_entity_t handle = std::exchange(handle_, 0);
   if (handle <= 0) return;

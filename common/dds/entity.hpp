@@ -35,6 +35,8 @@ class Entity {
 
   // Deletes the entity (and its children) now; a second call does nothing.
   void reset() noexcept;
+  // Gives up ownership without deleting: returns the handle (0 if none) and owns nothing afterwards.
+  [[nodiscard]] dds_entity_t release() noexcept;
 
  private:
   dds_entity_t handle_ = 0;

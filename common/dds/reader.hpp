@@ -13,9 +13,13 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/dds/entity.hpp"
@@ -111,6 +115,69 @@ class Reader {
     return wait_for_status(
         reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_LIVELINESS_CHANGED_STATUS, [&] { return holds(*this); },
         timeout);
+  }
+
+  // How close() empties the reader before it deletes it.
+  struct ClosePolicy {
+    std::chrono::milliseconds quiet{200};            // drained once nothing arrived for this long...
+    std::chrono::milliseconds drain_max{3000};       // ...or after this long in all
+    std::chrono::milliseconds delete_timeout{5000};  // how long the delete may take
+  };
+
+  // Deletes the reader (with its condition and waitset) after taking and discarding what is queued or still
+  // arriving. For a reader whose history can be full (keep-all with resource limits): while it is full,
+  // Cyclone 0.10's receive thread retries the delivery of the next sample and dds_delete of this reader
+  // waits for that thread for ever (seen with gdb: a flooded learner under SIGTERM, main thread in
+  // dds_delete). Draining first lets pending deliveries finish, so with writers that stop (actors send a
+  // bounded share per weights version) the delete goes through. A writer that never stops can refill it
+  // between the drain and the delete: then the delete, run on a second thread, is still stuck after
+  // `delete_timeout`, the thread is left behind (detached), this returns false, and the caller should end
+  // the process once its state is saved (deleting any other entity would wait for the same thread).
+  // Afterwards the Reader owns nothing: only destruction is valid.
+  [[nodiscard]] bool close(const ClosePolicy& policy) noexcept {
+    if (!reader_) return true;
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto last_sample = start;
+    try {
+      while (Clock::now() - start < policy.drain_max) {
+        std::size_t got = 0;
+        take_batches(kTakeAll, [&](const void*, const dds_sample_info_t&) { ++got; });
+        const auto now = Clock::now();
+        if (got > 0) last_sample = now;
+        else if (now - last_sample >= policy.quiet) break;
+        else (void)wait_for_data(policy.quiet - (now - last_sample));
+      }
+    } catch (const std::exception&) {
+      // A failed take: delete anyway.
+    }
+    struct Done {
+      std::mutex mutex;
+      std::condition_variable cv;
+      bool done = false;
+    };
+    auto done = std::make_shared<Done>();
+    const std::array<dds_entity_t, 3> handles{waitset_.release(), data_condition_.release(), reader_.release()};
+    try {
+      std::thread deleter([handles, done] {
+        for (const dds_entity_t h : handles) (void)dds_delete(h);
+        const std::lock_guard lock(done->mutex);
+        done->done = true;
+        done->cv.notify_all();
+      });
+      std::unique_lock lock(done->mutex);
+      if (done->cv.wait_for(lock, policy.delete_timeout, [&] { return done->done; })) {
+        lock.unlock();
+        deleter.join();
+        return true;
+      }
+      lock.unlock();
+      deleter.detach();
+      return false;
+    } catch (const std::exception&) {  // no thread: delete here (this may wait)
+      for (const dds_entity_t h : handles) (void)dds_delete(h);
+      return true;
+    }
   }
 
   // For a caller's own WaitSet: triggered while samples are available.

@@ -1,7 +1,9 @@
 // PPO on problems whose answer is known: a one-step bandit, and the shapes of what a rollout produces.
 #include "learner/ppo_learner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -103,6 +105,52 @@ TEST(PpoLearner, RolloutChunkShapes) {
   EXPECT_EQ(worker.env_steps(), static_cast<std::int64_t>(tn));
   worker.collect(config.num_steps, 6, chunk);
   EXPECT_EQ(chunk.sequence, 1U);
+}
+
+// A learner told to stop mid-update abandons it: parameters, optimiser and shuffling RNG are put back, so
+// the next update (or a resume from a checkpoint saved then) is bit-identical to a run that never started the
+// abandoned one; an `abandon` that never fires changes nothing.
+TEST(PpoLearner, AbandonedUpdateLeavesNoTrace) {
+  const PpoConfig config = small_config();
+  auto policy_a = make_policy(config, 1);
+  auto policy_b = make_policy(config, 1);
+  ASSERT_TRUE(std::equal(policy_a->parameters().values().begin(), policy_a->parameters().values().end(),
+                         policy_b->parameters().values().begin()));
+  const std::vector<Map> maps{testing::empty_room(20, 14)};
+  rl::RolloutWorker worker("w", vec_env_config(config, config.num_envs, config.seed), maps, *policy_b, config.seed);
+  rl::RolloutChunk first, second;
+  worker.collect(config.num_steps, 0, first);
+  worker.collect(config.num_steps, 1, second);
+
+  PpoLearner a(config, *policy_a, config.seed);
+  PpoLearner b(config, *policy_b, config.seed);
+  int asked = 0;
+  const std::function<bool()> never = [&] { return ++asked < 0; };
+  (void)a.update(std::span(&first, 1), 1, 3, never);
+  (void)b.update(std::span(&first, 1), 1, 3);
+  EXPECT_EQ(asked, config.update_epochs * config.num_minibatches);  // asked before every minibatch
+
+  int calls = 0;
+  const std::function<bool()> third = [&] { return ++calls == 3; };  // two minibatches run, then stop
+  const UpdateMetrics abandoned = a.update(std::span(&second, 1), 2, 3, third);
+  EXPECT_TRUE(abandoned.abandoned);
+  EXPECT_EQ(abandoned.minibatches, 0);
+  EXPECT_EQ(calls, 3);
+  auto same = [](std::span<const float> x, std::span<const float> y) {
+    return x.size() == y.size() && std::equal(x.begin(), x.end(), y.begin());
+  };
+  EXPECT_TRUE(same(policy_a->parameters().values(), policy_b->parameters().values()));
+  EXPECT_TRUE(same(a.optimizer().m(), b.optimizer().m()));
+  EXPECT_TRUE(same(a.optimizer().v(), b.optimizer().v()));
+  EXPECT_EQ(a.optimizer().steps(), b.optimizer().steps());
+  EXPECT_EQ(a.optimizer().lr(), b.optimizer().lr());
+  EXPECT_EQ(a.rng().state(), b.rng().state());
+
+  const UpdateMetrics ma = a.update(std::span(&second, 1), 2, 3, never);
+  const UpdateMetrics mb = b.update(std::span(&second, 1), 2, 3);
+  EXPECT_FALSE(ma.abandoned);
+  EXPECT_EQ(ma.loss.loss, mb.loss.loss);
+  EXPECT_TRUE(same(policy_a->parameters().values(), policy_b->parameters().values()));
 }
 
 TEST(PpoLearner, RejectsChunksOfTheWrongObservationSize) {

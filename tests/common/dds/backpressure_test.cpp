@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -98,6 +101,45 @@ TEST(BackPressure, AcrossProcessesTheActorBlocksAndEveryChunkArrivesOnce) {
   ASSERT_TRUE(done);
   RecordProperty("actor_report", *done);
   EXPECT_EQ(actor.wait(), 0);
+}
+
+// A full reader whose writer is still retrying into it: a plain dds_delete of the reader waits for Cyclone's
+// receive thread for ever (the learner's shutdown hang under a flood). close() drains it first, so once the
+// writer has nothing more to send the delete goes through.
+TEST(BackPressure, ClosingAFullReaderDrainsItAndDeletesIt) {
+  const std::string run = private_run_name();
+  const Participant learner_side;
+  const RunScope learner_run(learner_side, run);
+  Reader<wire::TrajectoryTopic> reader(learner_run, trajectory_qos(kSmallLimits));
+  testing::Subprocess actor(
+      {SURVEYOR_DDS_TEST_PEER, "chunks", run, "a0", "200", std::to_string(kSmallLimits.max_samples)});
+  ASSERT_TRUE(actor.wait_for_line("blocked", 20s)) << "the actor never blocked";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(reader.close({.quiet = 500ms, .drain_max = 20s, .delete_timeout = 10s}));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s);
+  ASSERT_TRUE(actor.wait_for_line("done", kWait)) << "the actor's chunks were not all taken";
+}
+
+// A writer that never stops refills the reader between the drain and the delete: the delete is stuck, and
+// close() says so after its timeout instead of hanging. (In a child process: the stuck delete leaves that
+// process unable to delete any other entity, so it ends with _Exit, as the learner does.)
+TEST(BackPressureDeathTest, ClosingAReaderAnEndlessWriterKeepsFullTimesOut) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const std::string run = private_run_name();
+  EXPECT_EXIT(
+      {
+        Participant learner_side;
+        const RunScope learner_run(learner_side, run);
+        Reader<wire::TrajectoryTopic> reader(learner_run, trajectory_qos(kSmallLimits));
+        testing::Subprocess actor(
+            {SURVEYOR_DDS_TEST_PEER, "chunks", run, "a0", "100000000", std::to_string(kSmallLimits.max_samples)});
+        if (!actor.wait_for_line("blocked", 20s)) std::_Exit(2);
+        const bool closed = reader.close({.quiet = 200ms, .drain_max = 300ms, .delete_timeout = 3s});
+        std::fprintf(stderr, "close returned %s\n", closed ? "true" : "false");
+        actor.kill(SIGKILL);
+        std::_Exit(closed ? 0 : 3);
+      },
+      ::testing::ExitedWithCode(3), "close returned false");
 }
 
 }  // namespace
