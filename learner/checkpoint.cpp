@@ -25,7 +25,7 @@ nlohmann::json envs_json(const rl::VecEnvSnapshot& s) {
   for (const auto& e : s.envs) {
     std::string actions(e.actions.size(), '0');
     for (std::size_t t = 0; t < e.actions.size(); ++t) actions[t] = static_cast<char>('0' + e.actions[t]);
-    envs.push_back({{"map", e.map_index}, {"start", e.start_cell}, {"actions", actions}});
+    envs.push_back({{"map", e.map_index}, {"start", e.start_cell}, {"actions", actions}, {"endgame", e.endgame}});
   }
   return {{"rng", s.rng_state}, {"episodes", envs}};
 }
@@ -34,7 +34,7 @@ rl::VecEnvSnapshot envs_from_json(const nlohmann::json& j) {
   rl::VecEnvSnapshot s;
   s.rng_state = j.at("rng").get<std::uint64_t>();
   for (const auto& e : j.at("episodes")) {
-    rl::EnvSnapshot env{e.at("map").get<int>(), e.at("start").get<int>(), {}};
+    rl::EnvSnapshot env{e.at("map").get<int>(), e.at("start").get<int>(), {}, e.value("endgame", false)};
     for (const char a : e.at("actions").get<std::string>()) {
       if (a < '0' || a > '7') throw std::invalid_argument(fmt::format("envs: action '{}' is not 0..7", a));
       env.actions.push_back(static_cast<std::uint8_t>(a - '0'));

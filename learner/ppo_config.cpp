@@ -1,10 +1,28 @@
 #include "learner/ppo_config.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "common/planning/frontier_planner.hpp"
+#include "common/sim/mapping_env.hpp"
+
 namespace surveyor::learner {
+
+std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config) {
+  sim::MappingEnv env(env_config);
+  env.reset(map, map.start);
+  planning::FrontierPlanner planner(planning::FrontierConfig{});
+  std::vector<std::uint8_t> moves;
+  while (!env.done()) {
+    const std::optional<int> a = planner.act({env.knowledge(), env.agent(), env.rays()});
+    if (!a) break;  // nothing reachable left to expose
+    moves.push_back(static_cast<std::uint8_t>(*a));
+    (void)env.step(*a);
+  }
+  return moves;
+}
 
 ConfigTable ppo_config_table(PpoConfig& c) {
   ConfigTable t;
@@ -20,6 +38,10 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("obs_global_pooling", &c.obs_global_pooling, "pooling of the global channel: max | mean");
   t.add("obs_scale", &c.obs_scale, "network input = cell value * obs_scale");
   t.add("random_start", &c.random_start, "training episodes start on a random free cell");
+  t.add("endgame_fraction", &c.endgame_fraction,
+        "fraction of training episodes started where the frontier planner reached an end-game exposure (0 = off)");
+  t.add("endgame_min_exposure", &c.endgame_min_exposure, "lowest exposure of an end-game start");
+  t.add("endgame_max_exposure", &c.endgame_max_exposure, "highest exposure of an end-game start (< target_exposure)");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
   t.add("total_env_steps", &c.total_env_steps, "training budget in env steps");
@@ -69,6 +91,14 @@ void validate(const PpoConfig& c) {
   if (!(c.max_grad_norm > 0.0F)) bad("max_grad_norm", c.max_grad_norm, "must be > 0");
   if (!(c.reward_scale > 0.0F)) bad("reward_scale", c.reward_scale, "must be > 0");
   if (c.bc_steps < 0) bad("bc_steps", c.bc_steps, "must be >= 0");
+  if (!(c.endgame_fraction >= 0.0 && c.endgame_fraction <= 1.0))
+    bad("endgame_fraction", c.endgame_fraction, "is outside [0, 1]");
+  if (c.endgame_fraction > 0.0) {
+    if (!(c.endgame_min_exposure > 0.0 && c.endgame_min_exposure <= c.endgame_max_exposure))
+      bad("endgame_min_exposure", c.endgame_min_exposure, "must be > 0 and <= endgame_max_exposure");
+    if (!(c.endgame_max_exposure < c.target_exposure))
+      bad("endgame_max_exposure", c.endgame_max_exposure, "must be < target_exposure");
+  }
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -95,6 +125,12 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.num_envs = num_envs;
   v.seed = seed;
   v.random_start = c.random_start;
+  if (c.endgame_fraction > 0.0) {
+    v.endgame.fraction = c.endgame_fraction;
+    v.endgame.min_exposure = c.endgame_min_exposure;
+    v.endgame.max_exposure = c.endgame_max_exposure;
+    v.endgame.teacher = [env = v.env](const Map& map) { return frontier_moves(map, env); };
+  }
   return v;
 }
 

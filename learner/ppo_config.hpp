@@ -4,6 +4,7 @@
 // Defaults start from CleanRL's PPO (Atari) and were changed only where measured (docs/RESULTS.md).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/rl/vec_env.hpp"
 #include "common/util/config_table.hpp"
@@ -24,6 +25,11 @@ struct PpoConfig {
   std::string obs_global_pooling = "mean";  // pooling of the global channel: max | mean
   float obs_scale = 1.0F / 30.0F;           // network input = cell value * obs_scale (obstacle 1, unknown 0.5)
   bool random_start = true;                 // training episodes start on a random free cell
+  // End-game starts (rl::EndgameStarts): this fraction of the training episodes begins where the frontier
+  // planner, from the map's start, reached an exposure in [endgame_min_exposure, endgame_max_exposure].
+  double endgame_fraction = 0.0;  // 0 = off (the paper's episodes)
+  double endgame_min_exposure = 0.8;
+  double endgame_max_exposure = 0.95;
   // Rollouts.
   int num_envs = 16;                         // environments stepped together (per actor in distributed mode)
   int num_steps = 128;                       // rollout length per env per update
@@ -63,7 +69,9 @@ struct PpoConfig {
 [[nodiscard]] ConfigTable ppo_config_table(PpoConfig& config);
 // Throws std::invalid_argument naming the first field whose value is out of range.
 void validate(const PpoConfig& config);
-// The simulator / vector-env settings a PPO config implies.
+// The frontier planner's moves from map.start until its episode ends (the end-game starts' teacher).
+[[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config);
+// The simulator / vector-env settings a PPO config implies (with endgame_fraction > 0, the teacher too).
 [[nodiscard]] rl::VecEnvConfig vec_env_config(const PpoConfig& config, int num_envs, std::uint64_t seed);
 
 }  // namespace surveyor::learner

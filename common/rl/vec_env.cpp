@@ -13,6 +13,16 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
     throw std::invalid_argument(fmt::format("VecEnv: num_envs = {} must be >= 1", config.num_envs));
   sim::validate_env_config(config.env);
   sim::validate_observation_config(config.observation);
+  const EndgameStarts& eg = config.endgame;
+  if (!(eg.fraction >= 0.0 && eg.fraction <= 1.0))
+    throw std::invalid_argument(fmt::format("VecEnv: endgame fraction {} is outside [0, 1]", eg.fraction));
+  if (eg.fraction > 0.0) {
+    if (!eg.teacher) throw std::invalid_argument("VecEnv: endgame starts need a teacher");
+    if (!(eg.min_exposure > 0.0 && eg.min_exposure <= eg.max_exposure && eg.max_exposure < 1.0))
+      throw std::invalid_argument(fmt::format("VecEnv: endgame exposures [{}, {}] must satisfy 0 < min <= max < 1",
+                                              eg.min_exposure, eg.max_exposure));
+  }
+  teacher_moves_.resize(maps.size());
   const auto n = static_cast<std::size_t>(config.num_envs);
   for (std::size_t i = 0; i < n; ++i) envs_.push_back(std::make_unique<sim::MappingEnv>(config.env));
   returns_.assign(n, 0.0F);
@@ -37,6 +47,8 @@ std::uint64_t VecEnv::next_random() {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
+
+double VecEnv::next_unit() { return static_cast<double>(next_random() >> 11) * 0x1.0p-53; }
 
 VecEnvSnapshot VecEnv::snapshot() const { return VecEnvSnapshot{rng_state_, episodes_}; }
 
@@ -68,12 +80,17 @@ void VecEnv::restore(const VecEnvSnapshot& snapshot) {
     }
     if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));
     episodes_[i].actions = e.actions;
+    episodes_[i].endgame = e.endgame;
     encode(static_cast<int>(i));
   }
   rng_state_ = snapshot.rng_state;
 }
 
 void VecEnv::begin_episode(int i) {
+  if (config_.endgame.fraction > 0.0 && next_unit() < config_.endgame.fraction) {
+    begin_endgame_episode(i);
+    return;
+  }
   const std::size_t m = next_random() % maps_->size();
   const Map& map = (*maps_)[m];
   int start = map.start.y * map.width + map.start.x;
@@ -84,6 +101,45 @@ void VecEnv::begin_episode(int i) {
   start_episode(i, m, start);
   // A start that already meets the target (tiny map) would be a zero-length episode: draw again.
   if (envs_[static_cast<std::size_t>(i)]->done()) {
+    begin_episode(i);
+    return;
+  }
+  encode(i);
+}
+
+const std::vector<std::uint8_t>& VecEnv::teacher_moves(std::size_t map_index) {
+  auto& cached = teacher_moves_[map_index];
+  if (!cached) cached = config_.endgame.teacher((*maps_)[map_index]);
+  return *cached;
+}
+
+void VecEnv::begin_endgame_episode(int i) {
+  const auto k = static_cast<std::size_t>(i);
+  const std::size_t m = next_random() % maps_->size();
+  const Map& map = (*maps_)[m];
+  const EndgameStarts& eg = config_.endgame;
+  const double level = eg.min_exposure + (eg.max_exposure - eg.min_exposure) * next_unit();
+  const std::vector<std::uint8_t>& moves = teacher_moves(m);
+  const int start = map.start.y * map.width + map.start.x;
+  // Replays the first `count` teacher moves, stopping at the level; false if a move ended the episode.
+  auto replay = [&](std::size_t count) {
+    start_episode(i, m, start);
+    sim::MappingEnv& env = *envs_[k];
+    for (std::size_t t = 0; t < count && env.exposure() < level; ++t) {
+      if (moves[t] >= 8)
+        throw std::invalid_argument(fmt::format("VecEnv: the endgame teacher's move {} is {}", t, moves[t]));
+      (void)env.step(moves[t]);
+      episodes_[k].actions.push_back(moves[t]);
+      if (env.done()) return false;
+    }
+    return true;
+  };
+  // A move that ends the episode (the target, or the step limit) is not taken: the deterministic replay of
+  // one move fewer is the state just before it.
+  if (!replay(moves.size())) (void)replay(episodes_[k].actions.size() - 1);
+  episodes_[k].endgame = true;
+  returns_[k] = 0.0F;
+  if (envs_[k]->done()) {  // the start cell alone ends it (a tiny map): draw again
     begin_episode(i);
     return;
   }
@@ -119,7 +175,8 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
     dones[i] = r.done ? 1.0F : 0.0F;
     returns_[i] += r.reward;
     if (r.done) {
-      finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(env.exposure()), r.success});
+      if (!episodes_[i].endgame)
+        finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(env.exposure()), r.success});
       begin_episode(static_cast<int>(i));
     } else {
       encode(static_cast<int>(i));

@@ -5,7 +5,9 @@
 // Randomness: map choice and (optionally) the start cell come from one seeded splitmix64 stream per
 // VecEnv, so a VecEnv with the same seed, maps and actions reproduces bit for bit.
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -15,12 +17,27 @@
 
 namespace surveyor::rl {
 
+// A curriculum for the end of an episode, where a policy spends few of its training steps but fails most:
+// with probability `fraction` an episode begins where a teacher, run from the map's start cell, first
+// reached an exposure drawn uniformly from [min_exposure, max_exposure] (never at or past the target: the
+// prefix stops one step before an end). The teacher's moves are part of the episode (its step count, the
+// step limit, snapshots), not of the policy's rollout; such episodes are left out of the episode stats, so
+// success rates stay those of whole episodes. The teacher's moves are computed once per map and cached.
+struct EndgameStarts {
+  double fraction = 0.0;  // 0 = off: no extra random draws, so every other setting behaves as before
+  double min_exposure = 0.8;
+  double max_exposure = 0.95;
+  // The teacher's moves (0..7) from map.start until its episode ends; must not collide. Required if fraction > 0.
+  std::function<std::vector<std::uint8_t>(const Map&)> teacher;
+};
+
 struct VecEnvConfig {
   sim::EnvConfig env;                  // task: sensor, reward, target, step limit
   sim::ObservationConfig observation;  // state image
   int num_envs = 16;                   // environments in this vector
   std::uint64_t seed = 1;              // map and start choice
   bool random_start = true;            // start each episode on a random free cell instead of map.start
+  EndgameStarts endgame;               // off by default
 };
 
 // What happened in one finished episode.
@@ -35,7 +52,8 @@ struct EpisodeStats {
 struct EnvSnapshot {
   int map_index = 0;                  // into the VecEnv's maps
   int start_cell = 0;                 // y * width + x
-  std::vector<std::uint8_t> actions;  // taken since the episode began, 0..7
+  std::vector<std::uint8_t> actions;  // taken since the episode began, 0..7 (an end-game start's teacher moves first)
+  bool endgame = false;               // began as an end-game start (EndgameStarts): no stats when it ends
 };
 
 struct VecEnvSnapshot {
@@ -72,6 +90,9 @@ class VecEnv {
 
  private:
   void begin_episode(int i);
+  void begin_endgame_episode(int i);
+  const std::vector<std::uint8_t>& teacher_moves(std::size_t map_index);
+  double next_unit();
   void start_episode(int i, std::size_t map_index, int start_cell);
   void encode(int i);
   std::uint64_t next_random();
@@ -83,7 +104,8 @@ class VecEnv {
   std::vector<EnvSnapshot> episodes_;  // per env: map, start and actions of the running episode
   std::vector<std::uint8_t> observations_;
   std::vector<std::uint8_t> scratch_;
-  std::vector<std::vector<int>> free_cells_;  // per map, for random starts
+  std::vector<std::vector<int>> free_cells_;                             // per map, for random starts
+  std::vector<std::optional<std::vector<std::uint8_t>>> teacher_moves_;  // per map, end-game starts' cache
   std::uint64_t rng_state_;
 };
 

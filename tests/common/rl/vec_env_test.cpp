@@ -126,5 +126,98 @@ TEST(VecEnv, RestoreNamesWhatDoesNotFit) {
   expect_error(s, "env 0 episode ended before action");
 }
 
+// End-game starts: a hand-written teacher walks along the bottom row of a 40 x 6 room (the sensor's range
+// is 20 cells, so the exposure rises as it goes); every episode begins where it first reached the drawn level.
+VecEnvConfig endgame_config(double fraction) {
+  VecEnvConfig c = small_config();
+  c.env.max_steps = 60;
+  c.env.target_exposure = 0.99;
+  c.random_start = false;
+  c.endgame.fraction = fraction;
+  c.endgame.min_exposure = 0.7;
+  c.endgame.max_exposure = 0.9;
+  c.endgame.teacher = [](const Map& map) {
+    sim::MappingEnv env(sim::EnvConfig{});
+    env.reset(map, map.start);
+    for (int a = 0; a < 8; ++a) {  // find the move that goes right (+x) from the start
+      env.reset(map, map.start);
+      (void)env.step(a);
+      if (env.agent().x == map.start.x + 1 && env.agent().y == map.start.y)
+        return std::vector<std::uint8_t>(38, static_cast<std::uint8_t>(a));
+    }
+    return std::vector<std::uint8_t>{};
+  };
+  return c;
+}
+
+TEST(VecEnv, EndgameStartsBeginWhereTheTeacherReachedTheLevelAndReportNoStats) {
+  const std::vector<Map> maps{testing::empty_room(40, 6)};
+  VecEnv env(endgame_config(1.0), maps);
+  const VecEnvSnapshot snap = env.snapshot();
+  for (int i = 0; i < env.num_envs(); ++i) {
+    const sim::MappingEnv& e = env.env(i);
+    EXPECT_TRUE(snap.envs[static_cast<std::size_t>(i)].endgame);
+    EXPECT_FALSE(snap.envs[static_cast<std::size_t>(i)].actions.empty()) << "the start alone is below 0.7";
+    EXPECT_EQ(e.steps(), static_cast<int>(snap.envs[static_cast<std::size_t>(i)].actions.size()));
+    EXPECT_GE(e.exposure(), 0.7);
+    EXPECT_LT(e.exposure(), 0.99);
+    EXPECT_FALSE(e.done());
+  }
+  // Keep stepping (into the wall: -1 each) until every episode has ended at the step limit at least once.
+  std::vector<int> actions(3, 0);
+  std::vector<float> rewards(3), dones(3);
+  std::vector<EpisodeStats> finished;
+  int ended = 0;
+  for (int t = 0; t < 200; ++t) {
+    env.step(actions, rewards, dones, finished);
+    for (const float d : dones) ended += d > 0.0F ? 1 : 0;
+  }
+  EXPECT_GT(ended, 3);
+  EXPECT_TRUE(finished.empty()) << "end-game episodes must not count in the episode stats";
+}
+
+TEST(VecEnv, EndgameStartsAreDeterministicAndRestoreBitForBit) {
+  const std::vector<Map> maps{testing::empty_room(40, 6), testing::empty_room(36, 5)};
+  VecEnv a(endgame_config(0.5), maps);
+  std::vector<int> actions(3);
+  std::vector<float> rewards(3), dones(3), rewards_b(3), dones_b(3);
+  std::vector<EpisodeStats> finished, finished_b;
+  auto act = [&](int t) {
+    for (int i = 0; i < 3; ++i) actions[static_cast<std::size_t>(i)] = (5 * t + i) % 8;
+  };
+  for (int t = 0; t < 90; ++t) {
+    act(t);
+    a.step(actions, rewards, dones, finished);
+  }
+  VecEnv b(endgame_config(0.5), maps);
+  b.restore(a.snapshot());
+  ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()));
+  finished.clear();
+  int endgame_episodes = 0;
+  for (int t = 90; t < 300; ++t) {
+    act(t);
+    a.step(actions, rewards, dones, finished);
+    b.step(actions, rewards_b, dones_b, finished_b);
+    ASSERT_EQ(dones, dones_b) << "step " << t;
+    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin())) << "step " << t;
+    for (const auto& e : a.snapshot().envs) endgame_episodes += e.endgame ? 1 : 0;
+  }
+  EXPECT_EQ(finished.size(), finished_b.size());
+  EXPECT_GT(endgame_episodes, 0);
+  EXPECT_FALSE(finished.empty()) << "half the episodes are whole ones and report stats";
+}
+
+TEST(VecEnv, EndgameStartsNeedATeacherAndALevelBelowOne) {
+  const std::vector<Map> maps{testing::empty_room(12, 10)};
+  VecEnvConfig c = endgame_config(0.5);
+  c.endgame.teacher = nullptr;
+  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
+  c = endgame_config(1.5);
+  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
+  c = endgame_config(0.5);
+  c.endgame.max_exposure = 1.0;
+  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace surveyor::rl
