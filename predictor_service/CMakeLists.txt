@@ -1,6 +1,6 @@
 # surveyor_predictor_service: the predictor service loop (service.cpp) and its client (predictor_client.cpp);
 # surveyor-predictor is the service's thin main.
-add_library(surveyor_predictor_service STATIC service.cpp predictor_client.cpp)
+add_library(surveyor_predictor_service STATIC service.cpp predictor_client.cpp service_source.cpp)
 surveyor_target_defaults(surveyor_predictor_service)
 target_link_libraries(surveyor_predictor_service PUBLIC surveyor_predict surveyor_dds surveyor_wire PRIVATE fmt::fmt)
 

@@ -17,11 +17,11 @@ add_library(surveyor_tools STATIC
   path_figure.cpp
   planner_factory.cpp)
 surveyor_target_defaults(surveyor_tools)
-target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner surveyor_distributed surveyor_nn_workloads CLI11::CLI11
+target_link_libraries(surveyor_tools PUBLIC surveyor_common surveyor_learner surveyor_distributed surveyor_predictor_service surveyor_nn_workloads CLI11::CLI11
                                             opencv_imgproc)
 
 add_executable(surveyor main.cpp)
 surveyor_target_defaults(surveyor)
 target_link_libraries(surveyor PRIVATE surveyor_tools)
-# launch starts these from the same folder.
-add_dependencies(surveyor surveyor-learner surveyor-actor)
+# launch starts these from the same folder (surveyor-predictor with --predictor).
+add_dependencies(surveyor surveyor-learner surveyor-actor surveyor-predictor)

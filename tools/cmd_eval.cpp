@@ -7,8 +7,10 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "common/maps/map_set.hpp"
+#include "common/predict/probability_source.hpp"
 #include "common/util/atomic_file.hpp"
 #include "tools/commands.hpp"
 #include "tools/eval_results.hpp"
@@ -38,13 +40,29 @@ int run_compare(const EvalOptions& o) {
   return 0;
 }
 
+// What --predictor-service did: one line after the summary (also in the JSON, "predictor_service").
+std::string format_service_line(const std::string& run, const predict::PredictionUseCounts& c) {
+  std::string line = fmt::format(
+      "{:<16} predictor service (run '{}'): {} requests, {} answered, {} timed out, {} error replies, {} not asked "
+      "(backing off); {} of {} steps planned WITHOUT prediction",
+      "", run, c.requests, c.answered, c.timeouts, c.errors, c.skipped, c.unpredicted_moves, c.moves);
+  if (c.answered > 0) {
+    line += c.min_model_version == c.max_model_version
+                ? fmt::format("; model v{}", c.max_model_version)
+                : fmt::format("; models v{}..v{}", c.min_model_version, c.max_model_version);
+  }
+  if (c.unpredicted_moves > 0) line += " (the service was down or late: see the warnings above)";
+  return line;
+}
+
 int run_eval(const EvalOptions& o) {
   if (o.maps.empty()) throw std::invalid_argument("eval: --maps FILE is required (or --compare A.json B.json ...)");
   if (!(o.target > 0.0 && o.target <= 1.0))
     throw std::invalid_argument(fmt::format("eval: --target {} is outside (0, 1]", o.target));
   if (o.max_steps < 1) throw std::invalid_argument(fmt::format("eval: --max-steps {} must be >= 1", o.max_steps));
   if (o.threads < 1) throw std::invalid_argument(fmt::format("eval: --threads {} must be >= 1", o.threads));
-  const auto factory = make_planner_factory(o.planner);
+  const auto use = std::make_shared<predict::PredictionUse>();
+  const auto factory = make_planner_factory(o.planner, use);
   maps::MapSet set = maps::read_map_set(o.maps);
   if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
     set.maps.resize(static_cast<std::size_t>(o.limit));
@@ -59,7 +77,12 @@ int run_eval(const EvalOptions& o) {
   if (o.planner.name == "ppo") run.planner += o.planner.sample ? "-sampled" : "-greedy";
   if (o.planner.fallback_after > 0) run.planner += "+fallback";
   // frontier+pred with δs other than the checkpoint's gets its own row in the compare table.
-  if (o.planner.delta_free >= 0.0 || o.planner.delta_obstacle >= 0.0) run.planner += "-delta";
+  // Through the service (its δs are always given) it is "frontier+pred-service".
+  if (o.planner.predictor_service) {
+    run.planner += "-service";
+  } else if (o.planner.delta_free >= 0.0 || o.planner.delta_obstacle >= 0.0) {
+    run.planner += "-delta";
+  }
   run.planner_detail = factory()->name();
   run.map_set = std::filesystem::path(o.maps).filename().string();
   run.target = o.target;
@@ -69,8 +92,24 @@ int run_eval(const EvalOptions& o) {
   run.episodes = run_on_maps(factory, set.maps, env, o.threads, run.planner);
 
   fmt::print("{}\n", format_summary_line(run, summarize(run)));
+  nlohmann::json j = to_json(run);
+  if (o.planner.predictor_service) {
+    const predict::PredictionUseCounts c = use->counts();
+    fmt::print("{}\n", format_service_line(predictor_run(o.planner), c));
+    j["predictor_service"] = {{"run", predictor_run(o.planner)},
+                              {"timeout_ms", o.planner.predictor_timeout_ms},
+                              {"requests", c.requests},
+                              {"answered", c.answered},
+                              {"timeouts", c.timeouts},
+                              {"errors", c.errors},
+                              {"skipped", c.skipped},
+                              {"moves", c.moves},
+                              {"fallback_steps", c.unpredicted_moves},
+                              {"min_model_version", c.min_model_version},
+                              {"max_model_version", c.max_model_version}};
+  }
   if (!o.json_out.empty()) {
-    write_file_atomically(o.json_out, to_json(run).dump());
+    write_file_atomically(o.json_out, j.dump());
     spdlog::info("wrote {}", o.json_out);
   }
   if (!o.paths_dir.empty()) {

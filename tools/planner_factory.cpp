@@ -1,25 +1,45 @@
 #include "tools/planner_factory.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "common/dds/run_scope.hpp"
 #include "common/predict/predicted_planner.hpp"
 #include "common/predict/predictor.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
+#include "predictor_service/service_source.hpp"
 
 namespace surveyor::tools {
+namespace {
+// How long a frontier+pred planner whose service did not answer plans without asking it again.
+constexpr std::chrono::milliseconds kServiceRetry{1000};
+}  // namespace
+
+std::string predictor_run(const PlannerOptions& options) {
+  return options.predictor_run.empty() ? std::string("default") : options.predictor_run;
+}
 
 void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option(
          "--planner", options.name,
-         "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor)")
+         "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor "
+         "or --predictor-service)")
       ->capture_default_str();
   cmd.add_option("--predictor", options.predictor,
                  "frontier+pred: map predictor checkpoint (.safetensors with its tuned deltas)");
+  cmd.add_flag("--predictor-service", options.predictor_service,
+               "frontier+pred: ask a running surveyor-predictor (in --run) instead of a local copy; needs "
+               "--delta-free and --delta-obstacle (the checkpoint's δs: the replies carry none)");
+  cmd.add_option("--predictor-timeout-ms", options.predictor_timeout_ms,
+                 "--predictor-service: wait this long for a reply, then plan the step without prediction")
+      ->capture_default_str();
+  cmd.add_option("--run", options.predictor_run,
+                 "--predictor-service: the run (DDS partition) the surveyor-predictor serves (default: default)");
   cmd.add_option("--predict-every-cells", options.predict_every_cells,
                  "frontier+pred: re-run the predictor once this many cells were newly observed (1 = on every change)")
       ->capture_default_str();
@@ -54,7 +74,8 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
       ->capture_default_str();
 }
 
-std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const PlannerOptions& options) {
+std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const PlannerOptions& options,
+                                                                         std::shared_ptr<predict::PredictionUse> use) {
   planning::FrontierConfig config = options.frontier;
   if (options.form == "linear") {
     config.form = planning::CostUtilityForm::kLinear;
@@ -71,12 +92,15 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
         fmt::format("--checkpoint, --sample and --fallback-after apply to --planner ppo, not '{}'", options.name));
   }
   const bool pred = options.name == "frontier+pred";
-  if (!pred && (!options.predictor.empty() || options.predict_every_cells != 1 || options.delta_free != -1.0 ||
-                options.delta_obstacle != -1.0)) {
+  if (!pred && (!options.predictor.empty() || options.predictor_service || options.predict_every_cells != 1 ||
+                options.delta_free != -1.0 || options.delta_obstacle != -1.0)) {
     throw std::invalid_argument(
-        fmt::format("--predictor, --predict-every-cells, --delta-free and --delta-obstacle apply to --planner "
-                    "frontier+pred, not '{}'",
+        fmt::format("--predictor, --predictor-service, --predict-every-cells, --delta-free and --delta-obstacle "
+                    "apply to --planner frontier+pred, not '{}'",
                     options.name));
+  }
+  if (!options.predictor_service && (options.predictor_timeout_ms != 1000 || !options.predictor_run.empty())) {
+    throw std::invalid_argument("--predictor-timeout-ms and --run apply to --predictor-service");
   }
   if (options.name == "frontier") {
     config.mode = planning::FrontierMode::kCostUtility;
@@ -94,32 +118,62 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
       return std::make_unique<learner::PolicyPlanner>(learner::load_policy_checkpoint(path, 1).policy, ppo);
     };
   } else if (pred) {
-    if (options.predictor.empty())
+    if (!options.predictor.empty() && options.predictor_service) {
       throw std::invalid_argument(
-          "--planner frontier+pred needs --predictor CHECKPOINT (a map predictor .safetensors)");
+          "--predictor and --predictor-service exclude each other: a local copy of the network, or the service");
+    }
+    if (options.predictor.empty() && !options.predictor_service)
+      throw std::invalid_argument(
+          "--planner frontier+pred needs --predictor CHECKPOINT (a map predictor .safetensors) or "
+          "--predictor-service");
     if (options.predict_every_cells < 1) {
       throw std::invalid_argument(fmt::format("--predict-every-cells {} must be >= 1", options.predict_every_cells));
     }
-    config.mode = planning::FrontierMode::kCostUtility;
-    predict::Thresholds t = predict::Predictor::load(options.predictor, 1).thresholds();  // fail now if bad
-    const bool override_deltas = options.delta_free >= 0.0 || options.delta_obstacle >= 0.0;
-    if (options.delta_free >= 0.0) t.delta_free = options.delta_free;
-    if (options.delta_obstacle >= 0.0) t.delta_obstacle = options.delta_obstacle;
     // -1 (the default) keeps the checkpoint's value; anything else must be a δ.
     for (const auto& [value, flag] :
          {std::pair{options.delta_free, "--delta-free"}, std::pair{options.delta_obstacle, "--delta-obstacle"}}) {
       if (value != -1.0 && !(value >= 0.0 && value <= 1.0))
         throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", flag, value));
     }
+    config.mode = planning::FrontierMode::kCostUtility;
     const predict::PredictedPlannerConfig pc{config, options.predict_every_cells};
+    if (options.predictor_service) {
+      if (options.delta_free < 0.0 || options.delta_obstacle < 0.0) {
+        throw std::invalid_argument(
+            "--predictor-service needs --delta-free and --delta-obstacle: the service's replies carry the model "
+            "version but not its δs (give the served checkpoint's: predictor.delta_free / predictor.delta_obstacle "
+            "in its metadata, printed by `surveyor eval-predictor`)");
+      }
+      if (options.predictor_timeout_ms < 1) {
+        throw std::invalid_argument(
+            fmt::format("--predictor-timeout-ms {} must be >= 1", options.predictor_timeout_ms));
+      }
+      const predict::Thresholds t{options.delta_free, options.delta_obstacle};
+      const predictor_service::ClientOptions client{.run = predictor_run(options),
+                                                    .timeout = std::chrono::milliseconds(options.predictor_timeout_ms)};
+      dds::check_run_name(client.run);  // fail now, naming the run
+      const std::string label = fmt::format(
+          "surveyor-predictor of run '{}' (delta_free={:g}, delta_obstacle={:g}, "
+          "timeout {} ms)",
+          client.run, t.delta_free, t.delta_obstacle, options.predictor_timeout_ms);
+      if (!use) use = std::make_shared<predict::PredictionUse>();
+      return [pc, client, label, t, use]() -> std::unique_ptr<planning::Planner> {
+        auto source = std::make_shared<predictor_service::ServiceProbabilitySource>(client, kServiceRetry, use);
+        return std::make_unique<predict::PredictedFrontierPlanner>(std::move(source), t, pc, label, use);
+      };
+    }
+    predict::Thresholds t = predict::Predictor::load(options.predictor, 1).thresholds();  // fail now if bad
+    const bool override_deltas = options.delta_free >= 0.0 || options.delta_obstacle >= 0.0;
+    if (options.delta_free >= 0.0) t.delta_free = options.delta_free;
+    if (options.delta_obstacle >= 0.0) t.delta_obstacle = options.delta_obstacle;
     const std::string path = options.predictor;
     const std::string label =
         fmt::format("{} (delta_free={:g}, delta_obstacle={:g}{})", std::filesystem::path(path).filename().string(),
                     t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the checkpoint's" : "");
-    return [pc, path, label, t]() -> std::unique_ptr<planning::Planner> {
-      auto predictor = std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1));
-      predictor->set_thresholds(t);
-      return std::make_unique<predict::PredictedFrontierPlanner>(std::move(predictor), pc, label);
+    return [pc, path, label, t, use]() -> std::unique_ptr<planning::Planner> {
+      auto source = std::make_shared<predict::LocalProbabilitySource>(
+          std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1)));
+      return std::make_unique<predict::PredictedFrontierPlanner>(std::move(source), t, pc, label, use);
     };
   } else {
     throw std::invalid_argument(

@@ -11,10 +11,11 @@
 namespace surveyor::predict {
 
 PredictedFrontierPlanner::PredictedFrontierPlanner(Synthesizer synthesizer, const PredictedPlannerConfig& config,
-                                                   std::string label)
+                                                   std::string label, std::shared_ptr<PredictionUse> use)
     : synthesizer_(std::move(synthesizer)),
       config_(config),
       label_(std::move(label)),
+      use_(std::move(use)),
       planner_(config.frontier),
       fallback_(config.frontier) {
   if (!synthesizer_) throw std::invalid_argument("frontier+pred: no predictor");
@@ -24,11 +25,34 @@ PredictedFrontierPlanner::PredictedFrontierPlanner(Synthesizer synthesizer, cons
   }
 }
 
+namespace {
+PredictedFrontierPlanner::Synthesizer synthesizer_of(std::shared_ptr<ProbabilitySource> source,
+                                                     const Thresholds& thresholds) {
+  if (!source) throw std::invalid_argument("frontier+pred: no probability source");
+  validate(thresholds, "frontier+pred");
+  return [source = std::move(source), thresholds](std::span<const std::uint8_t> cells, int width,
+                                                  int height) -> std::optional<std::vector<std::uint8_t>> {
+    std::optional<std::vector<float>> p = source->probabilities(cells, width, height);
+    if (!p) return std::nullopt;
+    return synthesize(cells, *p, thresholds);
+  };
+}
+}  // namespace
+
+PredictedFrontierPlanner::PredictedFrontierPlanner(std::shared_ptr<ProbabilitySource> source,
+                                                   const Thresholds& thresholds, const PredictedPlannerConfig& config,
+                                                   std::string label, std::shared_ptr<PredictionUse> use)
+    : PredictedFrontierPlanner(synthesizer_of(std::move(source), thresholds), config, std::move(label),
+                               std::move(use)) {}
+
 PredictedFrontierPlanner::PredictedFrontierPlanner(const std::shared_ptr<Predictor>& predictor,
                                                    const PredictedPlannerConfig& config, std::string label)
-    : PredictedFrontierPlanner([predictor](std::span<const std::uint8_t> cells, int width,
-                                           int height) { return predictor->synthesize(cells, width, height); },
-                               config, std::move(label)) {
+    : PredictedFrontierPlanner(
+          [predictor](std::span<const std::uint8_t> cells, int width,
+                      int height) -> std::optional<std::vector<std::uint8_t>> {
+            return predictor->synthesize(cells, width, height);  // the predictor's current thresholds
+          },
+          config, std::move(label)) {
   if (!predictor) throw std::invalid_argument("frontier+pred: no predictor");
 }
 
@@ -43,6 +67,7 @@ void PredictedFrontierPlanner::reset() {
   cached_for_ = nullptr;
   cached_exposed_ = -1;
   predicted_exposed_ = -1;
+  unpredicted_ = false;
 }
 
 std::span<const std::uint8_t> PredictedFrontierPlanner::synthesized(const sim::KnowledgeMap& k) {
@@ -53,14 +78,22 @@ std::span<const std::uint8_t> PredictedFrontierPlanner::synthesized(const sim::K
   const bool fresh = cached_for_ != k.values() || synthesized_.size() != n || predicted_exposed_ < 0;
   if (fresh || k.exposed_cells() - predicted_exposed_ >= config_.predict_every_cells) {
     const auto t0 = std::chrono::steady_clock::now();
-    synthesized_ = synthesizer_(observed, k.width(), k.height());
-    prediction_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++predictions_;
-    if (synthesized_.size() != n) {
-      throw std::runtime_error(fmt::format("frontier+pred: the predictor returned {} cells for a {} x {} map",
-                                           synthesized_.size(), k.width(), k.height()));
+    std::optional<std::vector<std::uint8_t>> syn = synthesizer_(observed, k.width(), k.height());
+    if (syn) {
+      prediction_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++predictions_;
+      if (syn->size() != n) {
+        throw std::runtime_error(fmt::format("frontier+pred: the predictor returned {} cells for a {} x {} map",
+                                             syn->size(), k.width(), k.height()));
+      }
+      synthesized_ = std::move(*syn);
+      predicted_exposed_ = k.exposed_cells();
+      unpredicted_ = false;
+    } else {  // no prediction for this observation: plan on it alone, ask again at the next change
+      synthesized_.assign(observed.begin(), observed.end());
+      predicted_exposed_ = -1;
+      unpredicted_ = true;
     }
-    predicted_exposed_ = k.exposed_cells();
   } else {
     overlay(observed, synthesized_);  // the last prediction under the current observation
   }
@@ -94,9 +127,16 @@ std::optional<int> PredictedFrontierPlanner::act(const planning::PlannerInput& i
     }
     plan.reveal(idx, cell != sim::kFreeValue);
   }
-  if (const auto action = planner_.act(planning::PlannerInput{plan, input.agent, input.rays})) return action;
-  const auto action = fallback_.act(input);
-  if (action) ++fallback_moves_;
+  std::optional<int> action = planner_.act(planning::PlannerInput{plan, input.agent, input.rays});
+  if (!action) {
+    action = fallback_.act(input);
+    if (action) ++fallback_moves_;
+  }
+  if (action) {
+    const bool unpredicted = unpredicted_;
+    unpredicted_moves_ += unpredicted ? 1 : 0;
+    if (use_) use_->add({.moves = 1, .unpredicted_moves = unpredicted ? 1 : 0});
+  }
   return action;
 }
 

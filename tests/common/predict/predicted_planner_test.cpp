@@ -10,6 +10,7 @@
 #include "common/planning/episode.hpp"
 #include "common/predict/predicted_planner.hpp"
 #include "common/predict/predictor.hpp"
+#include "common/predict/probability_source.hpp"
 #include "common/sim/mapping_env.hpp"
 #include "tests/support/test_maps.hpp"
 
@@ -111,6 +112,63 @@ TEST(ExposureWithPrediction, PredictingEveryFewCellsKeepsTheLastPredictionUnderT
   EXPECT_FLOAT_EQ(rec.exposure_curve[1], 0.7F);
   EXPECT_FLOAT_EQ(rec.exposure_curve[4], 0.8F);
   EXPECT_THROW(PredictedFrontierPlanner(even_columns_free, PredictedPlannerConfig{{}, 0}, "x"), std::invalid_argument);
+}
+
+TEST(ExposureWithPrediction, StepsWithoutAnAnswerPlanOnTheObservationAndAreCounted) {
+  const Map map = corridor();
+  // A source that has no answer for its 2nd and 3rd calls (a service that is down for a while).
+  int calls = 0;
+  auto use = std::make_shared<PredictionUse>();
+  PredictedFrontierPlanner planner(
+      [&calls](std::span<const std::uint8_t> cells, int w, int h) -> std::optional<Cells> {
+        ++calls;
+        if (calls == 2 || calls == 3) return std::nullopt;
+        return even_columns_free(cells, w, h);
+      },
+      {}, "flaky", use);
+  const auto rec = run_episode(planner, map, env_config(1, 16, 0.75, 50));
+  // Reset at x = 1: predicted, 6 / 10. x = 2: no answer, observed only 3 / 10; x = 3: no answer, 4 / 10;
+  // x = 4: asked again (the observation changed) and answered: {1..5} + {6, 8, 10} = 8 / 10.
+  ASSERT_EQ(rec.exposure_curve.size(), 4U);
+  EXPECT_FLOAT_EQ(rec.exposure_curve[0], 0.6F);
+  EXPECT_FLOAT_EQ(rec.exposure_curve[1], 0.3F);
+  EXPECT_FLOAT_EQ(rec.exposure_curve[2], 0.4F);
+  EXPECT_FLOAT_EQ(rec.exposure_curve[3], 0.8F);
+  EXPECT_TRUE(rec.success);
+  EXPECT_EQ(calls, 4);
+  EXPECT_EQ(rec.predictions, 2);  // answered runs only
+  // Moves 2 and 3 were planned on the observation alone (after the unanswered states).
+  EXPECT_EQ(planner.unpredicted_moves(), 2);
+  const PredictionUseCounts c = use->counts();
+  EXPECT_EQ(c.moves, 3);
+  EXPECT_EQ(c.unpredicted_moves, 2);
+}
+
+TEST(ProbabilitySource, TheLocalSourceThresholdedIsThePredictorsSynthesis) {
+  const Map map = testing::map_from_ascii({"S.....#.", "..#.....", "....#...", "........"}, "small");
+  auto net = std::make_unique<models::MapPredictor>(
+      models::MapPredictorConfig{.channels = {4, 4}, .strides = {2, 2}, .height = 4, .width = 8});
+  net->initialize(7);
+  auto predictor = std::make_shared<Predictor>(std::move(net), Thresholds{0.2, 0.3});
+  sim::MappingEnv env(env_config(2, 16, 1.0, 10));
+  env.reset(map);
+  const auto& k = env.knowledge();
+  const std::span<const std::uint8_t> cells{k.values(), static_cast<std::size_t>(k.width() * k.height())};
+  LocalProbabilitySource source(predictor);
+  const auto p = source.probabilities(cells, k.width(), k.height());
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(synthesize(cells, *p, predictor->thresholds()), predictor->synthesize(k));
+  EXPECT_THROW(LocalProbabilitySource(nullptr), std::invalid_argument);
+  // The planner over a source: the same walk as over the Predictor itself.
+  PredictedFrontierPlanner a(std::make_shared<LocalProbabilitySource>(predictor), predictor->thresholds(), {}, "a");
+  PredictedFrontierPlanner b(predictor, {}, "b");
+  const auto ra = run_episode(a, map, env_config(2, 16, 0.9, 40));
+  const auto rb = run_episode(b, map, env_config(2, 16, 0.9, 40));
+  EXPECT_EQ(ra.path, rb.path);
+  EXPECT_EQ(ra.exposure_curve, rb.exposure_curve);
+  EXPECT_THROW(
+      PredictedFrontierPlanner(std::make_shared<LocalProbabilitySource>(predictor), Thresholds{2.0, 0.5}, {}, "bad"),
+      std::invalid_argument);
 }
 
 TEST(MapScore, AccuracyOverBuildingCellsByHand) {
