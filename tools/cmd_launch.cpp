@@ -1,7 +1,8 @@
-// surveyor launch --actors N [--run NAME] [--config FILE] [--key=value ...]: a local fleet on loopback.
-// Starts surveyor-learner and N surveyor-actor processes (one log file each under <run-dir>/logs/), shows
-// the learner's progress from its status topic, restarts crashed actors (and a crashed learner, with
-// --resume), and on Ctrl-C / SIGTERM stops everything: SIGTERM to every child (the learner checkpoints),
+// surveyor launch --actors N [--run NAME] [--config FILE] [--predictor CKPT] [--key=value ...]: a local fleet
+// on loopback. Starts surveyor-learner and N surveyor-actor processes (and with --predictor a surveyor-predictor
+// serving CKPT in the run; one log file each under <run-dir>/logs/), shows the learner's progress from its
+// status topic, restarts crashed actors and a crashed predictor (and a crashed learner, with --resume), and
+// on Ctrl-C / SIGTERM stops everything: SIGTERM to every child (the learner checkpoints),
 // SIGKILL after a grace period, every child reaped. Children also get PR_SET_PDEATHSIG, so not even a
 // SIGKILLed launcher leaves orphans. With no --maps it trains on a generated d1 set.
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include "common/dds/run_scope.hpp"
 #include "common/maps/generate.hpp"
 #include "common/maps/map_set.hpp"
+#include "common/predict/predictor.hpp"
 #include "learner/distributed_config.hpp"
 #include "learner/stop_signal.hpp"
 #include "tools/commands.hpp"
@@ -37,6 +40,7 @@ struct LaunchOptions {
   std::string config_file;
   std::string maps;
   std::string init_from;
+  std::string predictor;  // a map predictor checkpoint served by surveyor-predictor in the run (empty: none)
   int maps_count = 200;
   std::uint64_t maps_seed = 1;
   bool resume = false;
@@ -100,10 +104,13 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
   const std::string maps_label = maps::describe_map_set(maps_path, maps::read_nonempty_map_set(maps_path));
 
   const std::filesystem::path bin_dir = self_dir();
-  for (const char* exe : {"surveyor-learner", "surveyor-actor"}) {
+  for (const char* exe : {"surveyor-learner", "surveyor-actor", "surveyor-predictor"}) {
+    if (o.predictor.empty() && std::string_view(exe) == "surveyor-predictor") continue;
     if (!std::filesystem::exists(bin_dir / exe))
       throw std::runtime_error(fmt::format("launch: {} not found", (bin_dir / exe).string()));
   }
+  // Loaded here (once) so that a bad checkpoint fails naming it, not in a restart loop of the service.
+  if (!o.predictor.empty()) (void)predict::Predictor::load(o.predictor, 1);
   ensure_loopback_dds(bin_dir);
 
   Child learner("learner",
@@ -126,18 +133,50 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
                                  std::to_string(i)},
         run_dir / "logs" / fmt::format("actor-{}.log", i)));
   }
+  std::unique_ptr<Child> predictor;
+  if (!o.predictor.empty()) {
+    predictor = std::make_unique<Child>("predictor",
+                                        std::vector<std::string>{(bin_dir / "surveyor-predictor").string(),
+                                                                 "--checkpoint", o.predictor, "--run", o.run},
+                                        run_dir / "logs" / "predictor.log");
+  }
   std::vector<Child*> all{&learner};
   for (auto& a : actors) all.push_back(a.get());
+  if (predictor) all.push_back(predictor.get());
 
   learner::install_stop_handlers();
   dds::Participant participant;
   RunStatusReader status(participant, o.run);
-  fmt::print("launch: run '{}' in {}: learner + {} actors x {} envs, logs in {}\n", o.run, run_dir.string(), o.actors,
-             config.dist.actor_envs, (run_dir / "logs").string());
+  fmt::print("launch: run '{}' in {}: learner + {} actors x {} envs{}, logs in {}\n", o.run, run_dir.string(), o.actors,
+             config.dist.actor_envs,
+             predictor ? fmt::format(" + surveyor-predictor serving {}", o.predictor) : std::string(),
+             (run_dir / "logs").string());
+  if (predictor) predictor->start();
   learner.start();
   for (auto& a : actors) a->start();
 
   using Clock = std::chrono::steady_clock;
+  // Restarts a child that ended, 1 s later, up to --max-restarts times; true once it was given up on.
+  const auto supervise = [&](Child& c) {
+    if (auto st = c.reap()) {
+      if (c.restarts >= o.max_restarts) {
+        spdlog::error("launch: {} ended ({}) after {} restarts; not restarting it (see {})", c.name(),
+                      describe_wait_status(*st), c.restarts, c.log().string());
+        c.restart_at = Clock::time_point::max();
+      } else {
+        spdlog::warn("launch: {} ended ({}); restarting it in 1s (see {})", c.name(), describe_wait_status(*st),
+                     c.log().string());
+        c.restart_at = Clock::now() + std::chrono::seconds(1);
+      }
+    }
+    if (!c.running() && c.restart_at != Clock::time_point::max() && Clock::now() >= c.restart_at) {
+      ++c.restarts;
+      c.start();
+      spdlog::info("launch: restarted {} (pid {}, restart {})", c.name(), c.pid(), c.restarts);
+    }
+    return !c.running() && c.restart_at == Clock::time_point::max();
+  };
+
   auto last_progress = Clock::now() - std::chrono::hours(1);
   std::optional<wire::LearnerStatus> latest;
   std::uint64_t printed_update = std::numeric_limits<std::uint64_t>::max();
@@ -170,25 +209,8 @@ int run_launch(CLI::App& cmd, const LaunchOptions& o) {
       learner.start();
     }
     int gave_up = 0;
-    for (auto& a : actors) {
-      if (auto st = a->reap()) {
-        if (a->restarts >= o.max_restarts) {
-          spdlog::error("launch: {} ended ({}) after {} restarts; not restarting it (see {})", a->name(),
-                        describe_wait_status(*st), a->restarts, a->log().string());
-          a->restart_at = Clock::time_point::max();
-        } else {
-          spdlog::warn("launch: {} ended ({}); restarting it in 1s (see {})", a->name(), describe_wait_status(*st),
-                       a->log().string());
-          a->restart_at = Clock::now() + std::chrono::seconds(1);
-        }
-      }
-      if (!a->running() && a->restart_at != Clock::time_point::max() && Clock::now() >= a->restart_at) {
-        ++a->restarts;
-        a->start();
-        spdlog::info("launch: restarted {} (pid {}, restart {})", a->name(), a->pid(), a->restarts);
-      }
-      gave_up += (!a->running() && a->restart_at == Clock::time_point::max()) ? 1 : 0;
-    }
+    for (auto& a : actors) gave_up += supervise(*a) ? 1 : 0;
+    if (predictor) (void)supervise(*predictor);  // training goes on without it
     if (gave_up == o.actors) {
       spdlog::error("launch: every actor failed too often; stopping");
       exit_code = 1;
@@ -220,6 +242,8 @@ void add_launch_command(CLI::App& app, CommandTable& table) {
   cmd->add_flag("--resume", o->resume, "the learner continues from the latest checkpoint in the run folder");
   cmd->add_option("--init-from", o->init_from,
                   "a fresh run's learner starts from this policy checkpoint's weights (a restart resumes instead)");
+  cmd->add_option("--predictor", o->predictor,
+                  "also run surveyor-predictor serving this map predictor checkpoint in the run (log: predictor.log)");
   cmd->add_option("--max-restarts", o->max_restarts, "restarts per process before giving up")->capture_default_str();
   cmd->add_option("--progress-every", o->progress_every, "seconds between progress lines")->capture_default_str();
   cmd->add_option("--grace", o->grace, "seconds children get after SIGTERM before SIGKILL")->capture_default_str();

@@ -1,5 +1,6 @@
 // surveyor launch and surveyor monitor end to end on loopback: a short run to completion with a live
-// monitor, a SIGKILLed actor restarted, and SIGTERM stopping every process with no orphans.
+// monitor, a SIGKILLed actor restarted, and SIGTERM stopping every process with no orphans; with --predictor
+// a surveyor-predictor that answers in the run, is restarted when killed and stops with the rest.
 #include <signal.h>
 
 #include <chrono>
@@ -14,7 +15,9 @@
 
 #include "learner/checkpoint.hpp"
 #include "learner/distributed_learner.hpp"
+#include "predictor_service/predictor_client.hpp"
 #include "tests/learner/distributed_test_support.hpp"
+#include "tests/predictor_service/service_test_support.hpp"
 
 namespace surveyor::tools {
 namespace {
@@ -59,12 +62,24 @@ struct LaunchRun {
     learner::save_run_config(config, c);
     maps = testing::write_test_maps(dir);
   }
-  std::unique_ptr<ChildProcess> launch(int actors, const std::string& log = "launch.log") {
-    return std::make_unique<ChildProcess>(
-        std::vector<std::string>{testing::bin("surveyor"), "launch", "--actors", std::to_string(actors), "--run", run,
-                                 "--run-dir", dir.file("run").string(), "--config", config.string(), "--maps",
-                                 maps.string(), "--progress-every", "0.5"},
-        dir.file(log));
+  std::unique_ptr<ChildProcess> launch(int actors, const std::string& log = "launch.log",
+                                       const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{testing::bin("surveyor"),
+                                  "launch",
+                                  "--actors",
+                                  std::to_string(actors),
+                                  "--run",
+                                  run,
+                                  "--run-dir",
+                                  dir.file("run").string(),
+                                  "--config",
+                                  config.string(),
+                                  "--maps",
+                                  maps.string(),
+                                  "--progress-every",
+                                  "0.5"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<ChildProcess>(argv, dir.file(log));
   }
 };
 
@@ -134,6 +149,50 @@ TEST(Launch, ChildrenDieWithASigkilledLauncher) {
   EXPECT_TRUE(processes_mentioning(r.run).empty());
 }
 
+// Pids of this run's surveyor-predictor processes.
+std::vector<pid_t> predictor_processes(const std::string& run) {
+  std::vector<pid_t> out;
+  for (pid_t p : processes_mentioning(run)) {
+    std::ifstream in("/proc/" + std::to_string(p) + "/cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmdline.find("surveyor-predictor") != std::string::npos) out.push_back(p);
+  }
+  return out;
+}
+
+// A client of the run gets an answer within `timeout` (each try waits up to 2 s).
+bool predictor_answers(const std::string& run, std::chrono::seconds timeout) {
+  predictor_service::PredictorClient client({.run = run, .timeout = 2000ms});
+  const std::vector<std::uint8_t> cells = testing::random_cells(16, 16, 3);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (client.try_predict(cells, 16, 16)) return true;
+  }
+  return false;
+}
+
+TEST(Launch, WithAPredictorServesItInTheRunRestartsItAndStopsIt) {
+  LaunchRun r(100000);
+  const auto model = r.dir.file("predictor.safetensors");
+  testing::write_tiny_predictor(model, 5);
+  auto launch = r.launch(1, "launch.log", {"--predictor", model.string()});
+  const auto log = r.dir.file("run") / "logs" / "predictor.log";
+  ASSERT_TRUE(wait_for_file_text(log, "predictor: serving", 60s)) << launch->log();
+  EXPECT_TRUE(predictor_answers(r.run, 30s)) << launch->log();
+  const auto pids = predictor_processes(r.run);
+  ASSERT_EQ(pids.size(), 1U) << launch->log();
+  ::kill(pids[0], SIGKILL);
+  ASSERT_TRUE(wait_for_file_text(r.dir.file("launch.log"), "restarted predictor", 30s)) << launch->log();
+  EXPECT_TRUE(predictor_answers(r.run, 30s)) << launch->log();
+
+  launch->kill(SIGTERM);
+  const auto st = launch->wait_for_exit(60s);
+  ASSERT_TRUE(st.has_value()) << launch->log();
+  EXPECT_EQ(exit_code(*st), 0) << launch->log();
+  EXPECT_TRUE(processes_mentioning(r.run).empty()) << launch->log();
+  EXPECT_NE(read_file(log).find("predictor: stopping"), std::string::npos) << read_file(log);
+}
+
 TEST(Launch, BadInputFailsNamingTheFileOrOption) {
   LaunchRun r(4);
   testing::TempDir& dir = r.dir;
@@ -154,6 +213,8 @@ TEST(Launch, BadInputFailsNamingTheFileOrOption) {
   fails_with({"launch", "--run", "bad*name", "--run-dir", dir.file("x").string()}, "bad*name");
   fails_with({"launch", "--init-from", dir.file("none.safetensors").string(), "--run-dir", dir.file("x").string()},
              "none.safetensors");
+  fails_with({"launch", "--predictor", dir.file("nopred.safetensors").string(), "--run-dir", dir.file("x").string()},
+             "nopred.safetensors");
   fails_with({"monitor", "--run", r.run, "--timeout", "1"}, "no learner status");
 }
 
