@@ -2,10 +2,15 @@
 //   surveyor train-predictor --maps FILE --out RUN_DIR [--config FILE] [--key=value ...] [--resume CKPT]
 //   surveyor eval-predictor --maps FILE --checkpoint FILE [--json OUT] [--levels 0.25,0.5,0.75]
 //   surveyor tune-predictor --maps FILE --checkpoint FILE --out FILE [--target-precision P]
+//   surveyor tune-predictor --planning --maps FILE --checkpoint FILE [--target T] [--min-map-accuracy A]
+//                           [--delta-free-grid LIST] [--delta-obstacle-grid LIST] [--limit N] [--json OUT]
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -17,6 +22,9 @@
 #include "common/util/atomic_file.hpp"
 #include "learner/predictor_trainer.hpp"
 #include "tools/commands.hpp"
+#include "tools/eval_results.hpp"
+#include "tools/eval_runner.hpp"
+#include "tools/planner_factory.hpp"
 
 namespace surveyor::tools {
 namespace {
@@ -162,9 +170,112 @@ struct TuneOptions {
   std::string levels = "0.25,0.5,0.75";
   double target_precision = 0.95;
   int threads = 1;
+  // --planning: δs for frontier+pred, by episodes on the maps.
+  bool planning = false;
+  double target = 0.98;
+  double min_map_accuracy = 0.99;
+  std::string delta_free_grid = "0.8,0.9,0.93,0.96";
+  std::string delta_obstacle_grid = "0.9,0.95,0.98";
+  int limit = 0;
+  int max_steps = 400;
+  std::string json;
 };
 
+// --planning: frontier+pred on every (delta_free, delta_obstacle) of the grid; the chosen δs are those with
+// the fewest mean steps among the points with 100% success and mean final map accuracy >= the bound.
+int run_tune_planning(const TuneOptions& o) {
+  if (o.checkpoint.empty()) throw std::invalid_argument("--checkpoint FILE is required");
+  if (!o.out.empty())
+    throw std::invalid_argument("tune-predictor --planning writes no checkpoint: drop --out (the δs are printed)");
+  if (!(o.target > 0.0 && o.target <= 1.0))
+    throw std::invalid_argument(fmt::format("--target {} is outside (0, 1]", o.target));
+  if (!(o.min_map_accuracy >= 0.0 && o.min_map_accuracy <= 1.0))
+    throw std::invalid_argument(fmt::format("--min-map-accuracy {} is outside [0, 1]", o.min_map_accuracy));
+  if (o.max_steps < 1) throw std::invalid_argument(fmt::format("--max-steps {} must be >= 1", o.max_steps));
+  if (o.threads < 1 || o.threads > 64)
+    throw std::invalid_argument(fmt::format("--threads {} is not in 1..64", o.threads));
+  const auto free_grid = learner::parse_list(o.delta_free_grid, "--delta-free-grid");
+  const auto obstacle_grid = learner::parse_list(o.delta_obstacle_grid, "--delta-obstacle-grid");
+  for (const auto& [grid, name] :
+       {std::pair{&free_grid, "--delta-free-grid"}, std::pair{&obstacle_grid, "--delta-obstacle-grid"}}) {
+    if (grid->empty()) throw std::invalid_argument(fmt::format("{}: no value", name));
+    for (double d : *grid) {
+      if (!(d >= 0.0 && d <= 1.0)) throw std::invalid_argument(fmt::format("{}: {} is not in [0, 1]", name, d));
+    }
+  }
+  maps::MapSet set = read_maps(o.maps);
+  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
+    set.maps.resize(static_cast<std::size_t>(o.limit));
+  if (set.seed == 1000) {
+    spdlog::warn("{}: seed 1000 is the held-out evaluation seed; tune on the tuning maps (seed 100)", o.maps);
+  }
+  sim::EnvConfig env;
+  env.target_exposure = o.target;
+  env.max_steps = o.max_steps;
+  fmt::print(
+      "tune-predictor --planning: frontier+pred on {} maps of {} at target {:g}, bound: 100% success and "
+      "mean map accuracy >= {:g}\n",
+      set.maps.size(), o.maps, o.target, o.min_map_accuracy);
+  fmt::print("{:>10} {:>13} | {:>8} {:>8} {:>9} {:>9} {:>9} {:>8}\n", "delta_free", "delta_obstacle", "success",
+             "steps", "map acc", "decided", "observed", "ms/step");
+  nlohmann::json table = nlohmann::json::array();
+  std::optional<std::size_t> best;
+  std::vector<EvalSummary> rows;
+  std::vector<std::pair<double, double>> points;
+  for (double df : free_grid) {
+    for (double dob : obstacle_grid) {
+      PlannerOptions p;
+      p.name = "frontier+pred";
+      p.predictor = o.checkpoint;
+      p.delta_free = df;
+      p.delta_obstacle = dob;
+      EvalRun run;
+      run.planner = "frontier+pred";
+      run.target = o.target;
+      run.max_steps = o.max_steps;
+      run.episodes = run_on_maps(make_planner_factory(p), set.maps, env, o.threads, "");
+      const EvalSummary s = summarize(run);
+      const bool ok = s.success_rate >= 1.0 && s.mean_map_accuracy >= o.min_map_accuracy;
+      if (ok && (!best || s.mean_steps < rows[*best].mean_steps)) best = rows.size();
+      fmt::print("{:>10g} {:>13g} | {:>7.1f}% {:>8.1f} {:>8.2f}% {:>8.2f}% {:>8.2f}% {:>8.2f}{}\n", df, dob,
+                 100 * s.success_rate, s.mean_steps, 100 * s.mean_map_accuracy, 100 * s.mean_map_decided,
+                 100 * s.mean_final_observed_exposure, s.mean_decision_ms, ok ? "" : "  (fails the bound)");
+      std::fflush(stdout);
+      table.push_back({{"delta_free", df},
+                       {"delta_obstacle", dob},
+                       {"success_rate", s.success_rate},
+                       {"mean_steps", s.mean_steps},
+                       {"std_steps", s.std_steps},
+                       {"mean_map_accuracy", s.mean_map_accuracy},
+                       {"mean_map_decided", s.mean_map_decided},
+                       {"mean_final_observed_exposure", s.mean_final_observed_exposure},
+                       {"mean_decision_ms", s.mean_decision_ms},
+                       {"meets_bound", ok}});
+      rows.push_back(s);
+      points.emplace_back(df, dob);
+    }
+  }
+  nlohmann::json out{{"maps", maps_label(o.maps, set)},
+                     {"checkpoint", o.checkpoint},
+                     {"target", o.target},
+                     {"min_map_accuracy", o.min_map_accuracy},
+                     {"table", table},
+                     {"met", best.has_value()}};
+  if (best) {
+    const auto [df, dob] = points[*best];
+    fmt::print("chosen: delta_free {:g} delta_obstacle {:g} ({:.1f} steps, map accuracy {:.2f}%, 100% success)\n", df,
+               dob, rows[*best].mean_steps, 100 * rows[*best].mean_map_accuracy);
+    out["delta_free"] = df;
+    out["delta_obstacle"] = dob;
+  } else {
+    fmt::print("chosen: none: no point of the grid has 100% success and map accuracy >= {:g}\n", o.min_map_accuracy);
+  }
+  if (!o.json.empty()) write_file_atomically(o.json, out.dump(2) + "\n");
+  return 0;
+}
+
 int run_tune(const TuneOptions& o) {
+  if (o.planning) return run_tune_planning(o);
   if (o.out.empty()) throw std::invalid_argument("tune-predictor: --out FILE is required");
   if (o.checkpoint.empty()) throw std::invalid_argument("--checkpoint FILE is required");
   const auto levels = learner::parse_list(o.levels, "--levels");
@@ -227,6 +338,18 @@ void add_predictor_commands(CLI::App& app, CommandTable& table) {
   tune->add_option("--target-precision", u->target_precision, "required precision of each class on unobserved cells")
       ->capture_default_str();
   tune->add_option("--threads", u->threads, "threads")->capture_default_str();
+  tune->add_flag("--planning", u->planning,
+                 "tune the deltas for frontier+pred instead: the fewest steps at --target with 100% success and mean "
+                 "final map accuracy >= --min-map-accuracy (prints the table; writes no checkpoint)");
+  tune->add_option("--target", u->target, "--planning: target exposure (with prediction)")->capture_default_str();
+  tune->add_option("--min-map-accuracy", u->min_map_accuracy, "--planning: bound on the mean final map accuracy")
+      ->capture_default_str();
+  tune->add_option("--delta-free-grid", u->delta_free_grid, "--planning: delta_free values")->capture_default_str();
+  tune->add_option("--delta-obstacle-grid", u->delta_obstacle_grid, "--planning: delta_obstacle values")
+      ->capture_default_str();
+  tune->add_option("--limit", u->limit, "--planning: use only the first N maps (0 = all)")->capture_default_str();
+  tune->add_option("--max-steps", u->max_steps, "--planning: step limit of an episode")->capture_default_str();
+  tune->add_option("--json", u->json, "--planning: write the table and the choice as JSON");
   table.add(tune, [u] { return run_tune(*u); });
 }
 

@@ -99,5 +99,46 @@ TEST(PredictorCli, BadInputsExitOneNamingTheFileOrField) {
                      "missing.safetensors");
 }
 
+std::string shipped_predictor() {
+  return std::string(SURVEYOR_TEST_SOURCE_DIR) + "/deploy/models/predictor_d1.safetensors";
+}
+
+TEST(PredictorCli, TunesDeltasForPlanningByTheFewestStepsWithinTheAccuracyBound) {
+  TempDir dir;
+  const std::string set = dir.file("d1_tune.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 100 --out " + set).exit_code, 0);
+  const std::string json = dir.file("tune.json").string();
+  const std::string tune = "tune-predictor --planning --maps " + set + " --checkpoint " + shipped_predictor() +
+                           " --delta-obstacle-grid 0.95 --threads 1";
+  const std::string base = tune + " --target 0.85 --delta-free-grid 0.5,0.96";
+  for (const double bound : {0.9, 1.0}) {
+    const auto r = run_surveyor(dir, base + " --min-map-accuracy " + std::to_string(bound) + " --json " + json);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("chosen: "), std::string::npos) << r.output;
+    const auto j = nlohmann::json::parse(read_file(json));
+    ASSERT_EQ(j.at("table").size(), 2U);
+    // Each row's verdict follows from its numbers, and the choice is the fewest steps among the rows that pass.
+    const nlohmann::json* best = nullptr;
+    for (const auto& row : j.at("table")) {
+      const bool ok = row.at("success_rate").get<double>() >= 1.0 && row.at("mean_map_accuracy").get<double>() >= bound;
+      EXPECT_EQ(row.at("meets_bound").get<bool>(), ok) << row.dump();
+      if (ok && (best == nullptr || row.at("mean_steps").get<double>() < best->at("mean_steps").get<double>()))
+        best = &row;
+    }
+    EXPECT_EQ(j.at("met").get<bool>(), best != nullptr) << j.dump();
+    if (best != nullptr) {
+      EXPECT_EQ(j.at("delta_free"), best->at("delta_free"));
+      EXPECT_EQ(j.at("delta_obstacle"), best->at("delta_obstacle"));
+    } else {
+      EXPECT_NE(r.output.find("chosen: none"), std::string::npos) << r.output;
+    }
+  }
+
+  expect_cli_failure(dir, tune + " --delta-free-grid 0.5,1.5", "--delta-free-grid: 1.5");
+  expect_cli_failure(dir, base + " --min-map-accuracy 2", "--min-map-accuracy 2");
+  expect_cli_failure(dir, base + " --out " + dir.file("x.safetensors").string(), "drop --out");
+  expect_cli_failure(dir, tune + " --target 0", "--target 0");
+}
+
 }  // namespace
 }  // namespace surveyor
