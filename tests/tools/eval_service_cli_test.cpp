@@ -33,7 +33,7 @@ std::string private_run() {
 }
 
 std::string make_d1_set(const TempDir& dir, int count) {
-  const std::string set = dir.file("d1.maps").string();
+  std::string set = dir.file("d1.maps").string();
   EXPECT_EQ(
       run_surveyor(dir, fmt::format("maps generate --kind d1 --count {} --seed 1000 --out {}", count, set)).exit_code,
       0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -112,7 +113,7 @@ TEST(PredictorCli, TunesDeltasForPlanningByTheFewestStepsWithinTheAccuracyBound)
                            " --delta-obstacle-grid 0.95 --threads 1";
   const std::string base = tune + " --target 0.85 --delta-free-grid 0.5,0.96";
   for (const double bound : {0.9, 1.0}) {
-    const auto r = run_surveyor(dir, base + " --min-map-accuracy " + std::to_string(bound) + " --json " + json);
+    const auto r = run_surveyor(dir, fmt::format("{} --min-map-accuracy {} --json {}", base, bound, json));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("chosen: "), std::string::npos) << r.output;
     const auto j = nlohmann::json::parse(read_file(json));
