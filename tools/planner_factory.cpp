@@ -48,6 +48,20 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--tour-min-gain", options.frontier.tour_min_gain,
                  "tour: clusters exposing fewer cells than this are visited last")
       ->capture_default_str();
+  cmd.add_option("--pocket-bonus", options.frontier.pocket_bonus,
+                 "extra weight of a pocket cell (all its viewpoints within --pocket-radius steps; 0 = off)")
+      ->capture_default_str();
+  cmd.add_option("--pocket-radius", options.frontier.pocket_radius, "pocket: steps from the agent")
+      ->capture_default_str();
+  cmd.add_option("--end-lambda", options.frontier.end_lambda, "lambda once the known exposure reaches --end-exposure")
+      ->capture_default_str();
+  cmd.add_option("--end-exposure", options.frontier.end_exposure, "known exposure where --end-lambda starts")
+      ->capture_default_str();
+  cmd.add_option("--lookahead-top-k", options.frontier.lookahead_top_k,
+                 "re-rank the K best goals by the best second goal after each (0 = off)")
+      ->capture_default_str();
+  cmd.add_option("--lookahead-weight", options.frontier.lookahead_weight, "lookahead: weight of the second goal")
+      ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

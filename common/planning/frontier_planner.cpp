@@ -11,7 +11,7 @@
 
 namespace surveyor::planning {
 
-FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config) {
+FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config), lambda_(config.lambda) {
   if (!(config.lambda >= 0.0))
     throw std::invalid_argument(fmt::format("frontier: lambda {} must be >= 0", config.lambda));
   if (config.path_gain_top_k < 0)
@@ -20,6 +20,18 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: tour_cluster_size {} must be >= 0", config.tour_cluster_size));
   if (config.tour_min_gain < 1)
     throw std::invalid_argument(fmt::format("frontier: tour_min_gain {} must be >= 1", config.tour_min_gain));
+  if (!(config.pocket_bonus >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: pocket_bonus {} must be >= 0", config.pocket_bonus));
+  if (config.pocket_radius < 0)
+    throw std::invalid_argument(fmt::format("frontier: pocket_radius {} must be >= 0", config.pocket_radius));
+  if (!(config.end_exposure >= 0.0 && config.end_exposure <= 1.0))
+    throw std::invalid_argument(fmt::format("frontier: end_exposure {} is outside [0, 1]", config.end_exposure));
+  if (config.lookahead_top_k < 0)
+    throw std::invalid_argument(fmt::format("frontier: lookahead_top_k {} must be >= 0", config.lookahead_top_k));
+  if (!(config.lookahead_weight >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: lookahead_weight {} must be >= 0", config.lookahead_weight));
+  if (std::isnan(config.end_lambda))
+    throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
 
 std::string FrontierPlanner::name() const {
@@ -28,15 +40,22 @@ std::string FrontierPlanner::name() const {
   std::string tour;
   if (config_.tour_cluster_size > 0)
     tour = fmt::format(", tour {}/{}", config_.tour_cluster_size, config_.tour_min_gain);
-  return fmt::format("frontier({}, lambda={:g}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
-                     config_.all_cells ? ", all cells" : "", tour);
+  std::string extras;
+  if (config_.pocket_bonus > 0.0)
+    extras += fmt::format(", pocket {:g}/{}", config_.pocket_bonus, config_.pocket_radius);
+  if (config_.lookahead_top_k > 0)
+    extras += fmt::format(", lookahead {}x{:g}", config_.lookahead_top_k, config_.lookahead_weight);
+  if (config_.end_lambda >= 0.0)
+    extras += fmt::format(", end lambda={:g} from {:g}", config_.end_lambda, config_.end_exposure);
+  return fmt::format("frontier({}, lambda={:g}{}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
+                     config_.all_cells ? ", all cells" : "", tour, extras);
 }
 
-double FrontierPlanner::score(int utility, int cost) const {
+double FrontierPlanner::score(double utility, int cost) const {
   switch (config_.form) {
-    case CostUtilityForm::kLinear: return utility - config_.lambda * cost;
-    case CostUtilityForm::kExp: return utility * std::exp(-config_.lambda * cost);
-    case CostUtilityForm::kRate: return utility / (cost + config_.lambda);
+    case CostUtilityForm::kLinear: return utility - lambda_ * cost;
+    case CostUtilityForm::kExp: return utility * std::exp(-lambda_ * cost);
+    case CostUtilityForm::kRate: return utility / (cost + lambda_);
   }
   return 0.0;
 }
@@ -51,22 +70,73 @@ void FrontierPlanner::begin_count(const sim::KnowledgeMap& k) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     stamp_value_ = 1;
   }
+  pockets_ = 0;
 }
 
 int FrontierPlanner::count_from(const PlannerInput& input, int i) {
   const sim::KnowledgeMap& k = input.knowledge;
   int gain = 0;
   const std::uint8_t* v = k.values();
+  const std::int32_t d = pocket_pass_ == PocketPass::kRecord ? field_.distance(i) : 0;
   sim::cast_rays(
       input.rays, i % k.width(), i / k.width(), k.width(), k.height(),
       [v](int c) { return v[c] == sim::kObstacleValue; },
       [&](int c) {
-        if (v[c] == sim::kUnknownValue && stamp_[static_cast<std::size_t>(c)] != stamp_value_) {
-          stamp_[static_cast<std::size_t>(c)] = stamp_value_;
-          ++gain;
+        const auto cs = static_cast<std::size_t>(c);
+        if (v[c] != sim::kUnknownValue || stamp_[cs] == stamp_value_) return;
+        stamp_[cs] = stamp_value_;
+        if (!virtual_.empty() && virtual_[cs] != 0) return;  // lookahead: exposed on the way to the first goal
+        if (collect_virtual_) virtual_cells_.push_back(c);
+        ++gain;
+        if (pocket_pass_ == PocketPass::kRecord) {
+          // Candidates come by increasing distance: the last one to reach a cell is its farthest viewpoint.
+          far_step_[cs] = step_;
+          far_[cs] = d;
+        } else if (pocket_pass_ == PocketPass::kCount && far_step_[cs] == step_ && far_[cs] <= config_.pocket_radius) {
+          ++pockets_;
         }
       });
   return gain;
+}
+
+double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, std::size_t n) {
+  const sim::KnowledgeMap& k = input.knowledge;
+  const auto cells = static_cast<std::size_t>(k.width() * k.height());
+  // The path to `goal` as path_utility walks it, collecting the cells it would expose.
+  collect_virtual_ = true;
+  virtual_cells_.clear();
+  path_utility(input, goal);
+  collect_virtual_ = false;
+  virtual_.assign(cells, 0);
+  for (const int c : virtual_cells_) virtual_[static_cast<std::size_t>(c)] = 1;
+  second_field_.compute(k, Cell{goal % k.width(), goal / k.width()});
+  const std::int32_t to_goal = field_.distance(goal);
+  double best = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const int c = candidates_[j].cell;
+    const std::int32_t d = second_field_.distance(c);
+    if (c == goal || d == DistanceField::kUnreachable) continue;
+    begin_count(k);
+    const int gain = count_from(input, c);
+    if (gain == 0) continue;
+    best = std::max(best, score(weighted(gain), to_goal + d));
+  }
+  virtual_.clear();  // count_from counts every unknown cell again
+  return best;
+}
+
+void FrontierPlanner::begin_pockets(const sim::KnowledgeMap& k) {
+  const auto cells = static_cast<std::size_t>(k.width() * k.height());
+  if (far_step_.size() != cells) {
+    far_step_.assign(cells, 0);
+    far_.assign(cells, 0);
+    step_ = 0;
+  }
+  if (++step_ == 0) {  // wrapped: clear so old marks cannot alias
+    std::fill(far_step_.begin(), far_step_.end(), 0);
+    step_ = 1;
+  }
+  pocket_pass_ = PocketPass::kRecord;
 }
 
 int FrontierPlanner::utility(const PlannerInput& input, int i) {
@@ -74,13 +144,13 @@ int FrontierPlanner::utility(const PlannerInput& input, int i) {
   return count_from(input, i);
 }
 
-int FrontierPlanner::path_utility(const PlannerInput& input, int goal) {
+double FrontierPlanner::path_utility(const PlannerInput& input, int goal) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.path_from_goal(k, Cell{goal % k.width(), goal / k.width()}, path_);
   begin_count(k);
   int gain = 0;
   for (const int c : path_) gain += count_from(input, c);
-  return gain;
+  return weighted(gain);
 }
 
 void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
@@ -273,6 +343,8 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.compute(k, input.agent);
+  pocket_pass_ = PocketPass::kOff;
+  lambda_ = config_.end_lambda >= 0.0 && k.exposure() >= config_.end_exposure ? config_.end_lambda : config_.lambda;
   // The tour always commits: re-choosing its first cluster every step flipped between two clusters on
   // some tuning maps (measured: 1-3 of 20 d1 maps stalled), as FUEL re-plans at a reached viewpoint.
   const bool commit = config_.commit || (config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0);
@@ -297,6 +369,8 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       }
     }
   }
+  const bool pockets = config_.pocket_bonus > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0;
+  if (pockets) begin_pockets(k);
   for (const int i : field_.order()) {
     if (first_cluster >= 0) break;  // increasing distance: ties already favour the nearer cell
     // The agent's own cell is never a goal (after sensing it cannot be a frontier anyway, but a
@@ -317,6 +391,24 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       best_score = s;
     }
   }
+  if (pockets) {
+    // Every viewpoint of a pocket cell is within pocket_radius steps, so only the candidates that near can
+    // see one: re-score them with their pocket cells weighted.
+    pocket_pass_ = PocketPass::kCount;
+    best = -1;
+    best_score = -std::numeric_limits<double>::infinity();
+    for (Candidate& c : candidates_) {
+      const std::int32_t d = field_.distance(c.cell);
+      if (d <= config_.pocket_radius) {
+        begin_count(k);
+        c.score = score(weighted(count_from(input, c.cell)), d);
+      }
+      if (c.score > best_score || (c.score == best_score && c.cell == previous_goal_)) {
+        best = c.cell;
+        best_score = c.score;
+      }
+    }
+  }
   if (config_.path_gain_top_k > 0 && candidates_.size() > 1) {
     // Re-rank the best few by what the whole path would expose, not just its end cell.
     const auto k_top = std::min<std::size_t>(static_cast<std::size_t>(config_.path_gain_top_k), candidates_.size());
@@ -328,12 +420,33 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;
       const double s = score(path_utility(input, i), field_.distance(i));
+      candidates_[c].score = s;
       if (s > best_score || (s == best_score && i == previous_goal_)) {
         best = i;
         best_score = s;
       }
     }
+    if (config_.lookahead_top_k > 0 && k_top > 1) {
+      // Two-step lookahead: the best few first goals (by path score) plus the best second goal after each,
+      // the second's cost counted from the agent through the first.
+      std::vector<Candidate> firsts(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(k_top));
+      const auto l_top = std::min<std::size_t>(static_cast<std::size_t>(config_.lookahead_top_k), k_top);
+      std::partial_sort(firsts.begin(), firsts.begin() + static_cast<std::ptrdiff_t>(l_top), firsts.end(),
+                        [](const Candidate& a, const Candidate& b) {
+                          return a.score > b.score || (a.score == b.score && a.cell < b.cell);
+                        });
+      best_score = -std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < l_top; ++c) {
+        const int i = firsts[c].cell;
+        const double s = firsts[c].score + config_.lookahead_weight * second_goal_score(input, i, k_top);
+        if (s > best_score || (s == best_score && i == previous_goal_)) {
+          best = i;
+          best_score = s;
+        }
+      }
+    }
   }
+  pocket_pass_ = PocketPass::kOff;
   previous_goal_ = best;
   if (best < 0) return std::nullopt;
   return field_.first_action_towards(k, Cell{best % k.width(), best / k.width()});

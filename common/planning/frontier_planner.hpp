@@ -30,6 +30,18 @@
 //    between two clusters and stall on some tuning maps.
 // The tour is off by default: on the d1 tuning maps it took more steps than the greedy rule
 // (docs/RESULTS.md, "Global tour").
+// Three refinements of the greedy rule against the same habit, each off unless set (which are on by
+// default, and why, is in docs/RESULTS.md, "Tuning"):
+//  - `pocket_bonus` b: a viewpoint of an unknown cell is a candidate whose rays would cross it; an unknown
+//    cell whose every viewpoint lies within `pocket_radius` steps of the agent is a pocket cell (once the
+//    agent walks on, only a walk back exposes it), and counts 1 + b in a candidate's utility. Only
+//    candidates within pocket_radius can see one, so only they are re-scored;
+//  - `end_lambda`: the lambda once the known exposure (exposed / building cells; the building outline
+//    is known a priori) reaches `end_exposure`, for the end game of scattered leftovers;
+//  - `lookahead_top_k` L: the L best goals after the path-gain re-ranking get the score of their best second
+//    goal added (times `lookahead_weight`): the second goal is one of the path_gain_top_k candidates, its
+//    utility without the cells the path to the first would expose, its cost the steps to the first plus
+//    the steps from there.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -52,18 +64,25 @@ enum class CostUtilityForm { kLinear, kExp, kRate };
 struct FrontierConfig {
   FrontierMode mode = FrontierMode::kCostUtility;
   CostUtilityForm form = CostUtilityForm::kExp;
-  double lambda = 0.3;        // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
-  bool commit = false;        // keep the goal until reached or worthless instead of re-choosing every step
-  bool all_cells = true;      // candidates: every reachable known free cell (next-best-view), not just frontiers
-  int path_gain_top_k = 32;   // re-rank this many best goals by the cells their whole path would expose
-  int tour_cluster_size = 0;  // > 0: head for the first frontier cluster of a global tour (clusters this big)
-  int tour_min_gain = 1;      // tour: clusters whose best cell exposes fewer of their cells wait till last
+  double lambda = 0.3;            // cost weight, tuned on the d1 tuning split (docs/RESULTS.md)
+  bool commit = false;            // keep the goal until reached or worthless instead of re-choosing every step
+  bool all_cells = true;          // candidates: every reachable known free cell (next-best-view), not just frontiers
+  int path_gain_top_k = 32;       // re-rank this many best goals by the cells their whole path would expose
+  int tour_cluster_size = 0;      // > 0: head for the first frontier cluster of a global tour (clusters this big)
+  int tour_min_gain = 1;          // tour: clusters whose best cell exposes fewer of their cells wait till last
+  double pocket_bonus = 0.0;      // > 0: a pocket cell (every viewpoint within pocket_radius) counts 1 + this
+  int pocket_radius = 6;          // pocket: steps from the agent that hold every cell seeing the unknown cell
+  double end_lambda = -1.0;       // >= 0: the lambda once the known exposure reaches end_exposure (< 0: off)
+  double end_exposure = 0.9;      // end game: known exposure (exposed / building cells) at which end_lambda applies
+  int lookahead_top_k = 0;        // > 0: re-rank this many best goals by the best second goal after them
+  double lookahead_weight = 1.0;  // lookahead: weight of the second goal's score
 };
 
 class FrontierPlanner final : public Planner {
  public:
-  // Throws std::invalid_argument for a negative lambda, path_gain_top_k or tour_cluster_size, or a
-  // tour_min_gain under 1.
+  // Throws std::invalid_argument for a negative lambda, path_gain_top_k, tour_cluster_size, pocket_bonus,
+  // pocket_radius, lookahead_top_k or lookahead_weight, a tour_min_gain under 1, an end_exposure outside
+  // [0, 1], or a NaN end_lambda.
   explicit FrontierPlanner(const FrontierConfig& config);
 
   [[nodiscard]] std::string name() const override;
@@ -76,10 +95,22 @@ class FrontierPlanner final : public Planner {
   [[nodiscard]] int last_goal() const { return previous_goal_; }
 
  private:
-  [[nodiscard]] double score(int utility, int cost) const;
+  [[nodiscard]] double score(double utility, int cost) const;
   void begin_count(const sim::KnowledgeMap& k);      // starts a fresh "each cell once" count
   int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
-  int path_utility(const PlannerInput& input, int goal);
+  // The pocket-weighted utility of what count_from counted since begin_count.
+  [[nodiscard]] double weighted(int gain) const { return gain + config_.pocket_bonus * pockets_; }
+  double path_utility(const PlannerInput& input, int goal);
+  // Lookahead: score of the best second goal among candidates_[0..n) after `goal`, with the cells the path
+  // to `goal` would expose (marked in virtual_) already known.
+  double second_goal_score(const PlannerInput& input, int goal, std::size_t n);
+  // Pocket bonus: the candidate pass that follows records each unknown cell's farthest viewpoint.
+  void begin_pockets(const sim::KnowledgeMap& k);
+  enum class PocketPass {
+    kOff,     // count_from counts unknown cells only
+    kRecord,  // ... and records, per crossed cell, the distance of the candidate it is counted from
+    kCount,   // ... and counts the pocket cells among them (pockets_)
+  };
   // Tour mode: builds clusters_, labels unknown cells, and returns the first cluster of the tour (-1: none).
   int tour_first_cluster(const PlannerInput& input);
   void build_clusters(const sim::KnowledgeMap& k);
@@ -99,6 +130,16 @@ class FrontierPlanner final : public Planner {
   DistanceField field_;
   std::vector<std::uint32_t> stamp_;  // per-cell mark so each utility counts a cell once
   std::uint32_t stamp_value_ = 0;
+  double lambda_ = 0.0;                  // the lambda of this step (end_lambda in the end game)
+  std::vector<std::int32_t> far_;        // pocket bonus: per unknown cell, its farthest viewpoint's distance
+  std::vector<std::uint32_t> far_step_;  // the step far_ was written at (so it needs no clearing)
+  std::uint32_t step_ = 0;
+  int pockets_ = 0;  // pocket cells among those count_from counted since begin_count
+  PocketPass pocket_pass_ = PocketPass::kOff;
+  DistanceField second_field_;         // lookahead: distances from a first goal
+  std::vector<std::uint8_t> virtual_;  // lookahead: 1 for a cell the path to the first goal would expose
+  std::vector<int> virtual_cells_;     // lookahead: those cells (to clear virtual_)
+  bool collect_virtual_ = false;       // count_from also appends what it counts to virtual_cells_
   std::vector<Candidate> candidates_;
   std::vector<int> path_;
   int previous_goal_ = -1;

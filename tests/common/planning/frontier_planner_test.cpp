@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/sim/mapping_env.hpp"
@@ -78,10 +80,145 @@ FrontierConfig tour_config(int cluster_size, int min_gain) {
   return c;
 }
 
+// A knowledge state drawn by hand: '#' wall and '.' free (known), '?' unknown free, '!' unknown wall,
+// ' ' outside the building, 'A' the agent (known free).
+struct DrawnState {
+  Map map;
+  sim::KnowledgeMap knowledge;
+  Cell agent;
+};
+
+DrawnState drawn_state(std::vector<std::string> rows) {
+  std::vector<std::string> truth = rows;
+  Cell agent{-1, -1};
+  for (std::size_t y = 0; y < truth.size(); ++y) {
+    for (std::size_t x = 0; x < truth[y].size(); ++x) {
+      char& c = truth[y][x];
+      if (c == 'A') agent = Cell{static_cast<int>(x), static_cast<int>(y)};
+      c = c == '?' || c == 'A' ? '.' : c == '!' ? '#' : c;
+    }
+  }
+  DrawnState s{testing::map_from_ascii(truth, "drawn"), {}, agent};
+  s.map.start = agent;
+  s.knowledge = sim::KnowledgeMap(s.map);
+  for (std::size_t y = 0; y < rows.size(); ++y) {
+    for (std::size_t x = 0; x < rows[y].size(); ++x) {
+      const char c = rows[y][x];
+      const int i = s.map.index(static_cast<int>(x), static_cast<int>(y));
+      if (c == '#' || c == '.' || c == 'A') s.knowledge.reveal(i, c == '#');
+    }
+  }
+  return s;
+}
+
+// A corridor with a two-cell alcove above it, left of the agent, that only corridor cells 7-10 steps away
+// can see (a pocket), and, 21 cells right of the agent (just beyond its sensor), the doorway of an
+// unknown room that cells up to 20 steps farther see into. The agent has sensed from where it stands.
+DrawnState alcove_and_room() {
+  std::vector<std::string> rows(13, std::string(57, ' '));
+  for (int x = 1; x <= 34; ++x) {
+    rows[5][static_cast<std::size_t>(x)] = '#';
+    rows[6][static_cast<std::size_t>(x)] = '.';
+    rows[7][static_cast<std::size_t>(x)] = '#';
+  }
+  rows[5][5] = rows[5][6] = '?';
+  rows[6][14] = 'A';
+  for (int y = 0; y <= 12; ++y) {
+    for (int x = 35; x <= 55; ++x) {
+      const bool wall = y == 0 || y == 12 || x == 35 || x == 55;
+      rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = wall && !(x == 35 && y == 6) ? '!' : '?';
+    }
+  }
+  return drawn_state(rows);
+}
+
+// The goal the planner picks in `s` (its first decision).
+Cell first_goal(const FrontierConfig& config, const DrawnState& s) {
+  const sim::RayTable rays(sim::SensorConfig{});
+  FrontierPlanner planner(config);
+  const auto action = planner.act(PlannerInput{s.knowledge, s.agent, rays});
+  EXPECT_TRUE(action.has_value());
+  const int goal = planner.last_goal();
+  return Cell{goal % s.map.width, goal / s.map.width};
+}
+
+TEST(FrontierPlanner, PocketBonusFinishesThePocketBesideTheAgentFirst) {
+  const DrawnState s = alcove_and_room();
+  FrontierConfig c;  // defaults: no pocket bonus
+  EXPECT_GT(first_goal(c, s).x, s.agent.x) << "without the bonus a step towards the doorway wins";
+  c.pocket_bonus = 6.0;
+  c.pocket_radius = 10;  // the alcove's viewpoints are 7-10 steps away; the room's reach 20 and more
+  EXPECT_LT(first_goal(c, s).x, s.agent.x) << "the alcove's 2 cells, weighted 7 each, win";
+  c.pocket_radius = 8;  // too small: the alcove has viewpoints farther away, so it is no pocket
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.pocket_radius = 10;
+  c.pocket_bonus = 1.0;  // too small a bonus to outweigh the doorway
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+}
+
+TEST(FrontierPlanner, EndLambdaAppliesOnceTheKnownExposureReachesEndExposure) {
+  const DrawnState s = alcove_and_room();
+  FrontierConfig c;  // lambda 0.3: a few steps towards the doorway
+  const int near_goal = first_goal(c, s).x;
+  EXPECT_LT(near_goal, 25);
+  c.lambda = 0.05;  // distance weighs little: the doorway itself, where the whole room is in view
+  const int far_goal = first_goal(c, s).x;
+  EXPECT_GT(far_goal, 25);
+  c.lambda = 0.3;
+  c.end_lambda = 0.05;
+  c.end_exposure = 0.1;
+  ASSERT_GT(s.knowledge.exposure(), 0.1);
+  EXPECT_EQ(first_goal(c, s).x, far_goal);
+  c.end_exposure = 0.99;  // not reached: lambda 0.3 again
+  ASSERT_LT(s.knowledge.exposure(), 0.99);
+  EXPECT_EQ(first_goal(c, s).x, near_goal);
+}
+
+// A corridor (row 6) whose upper wall (row 5) has unknown alcoves: cells [x0, x0 + width) of row 5, seen only
+// from corridor cells a few steps from them. The agent stands at x = 20 and has sensed from there.
+DrawnState corridor_with_alcoves(const std::vector<std::array<int, 3>>& alcoves) {
+  std::vector<std::string> rows(9, std::string(42, ' '));
+  for (int x = 1; x <= 40; ++x) {
+    rows[5][static_cast<std::size_t>(x)] = '#';
+    rows[6][static_cast<std::size_t>(x)] = '.';
+    rows[7][static_cast<std::size_t>(x)] = '#';
+  }
+  for (const auto& [x0, width, depth] : alcoves) {
+    for (int y = 6 - depth; y <= 5; ++y) {
+      for (int x = x0; x < x0 + width; ++x) rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = '?';
+    }
+  }
+  rows[6][20] = 'A';
+  return drawn_state(rows);
+}
+
+TEST(FrontierPlanner, LookaheadPrefersTheGoalWithAGoodSecondGoalAfterIt) {
+  // Right: one alcove of 4 cells. Left: a 3-cell alcove, and a 6 x 3 one a few steps beyond it.
+  const DrawnState s = corridor_with_alcoves({{25, 4, 1}, {13, 3, 1}, {5, 6, 3}});
+  FrontierConfig c;  // no lookahead: the right alcove (goal x = 24) beats the near left one
+  EXPECT_EQ(first_goal(c, s).x, 24);
+  c.lookahead_top_k = c.path_gain_top_k;  // left and right goals both among the first goals weighed
+  EXPECT_EQ(first_goal(c, s).x, 16) << "the near left alcove, then the big one beyond it";
+  c.lookahead_weight = 0.1;  // the second goal barely counts
+  EXPECT_EQ(first_goal(c, s).x, 24);
+}
+
 TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
+  FrontierConfig pocket;
+  pocket.pocket_bonus = 2.0;
+  FrontierConfig lookahead;
+  lookahead.lookahead_top_k = 4;
+  FrontierConfig end_game;
+  end_game.end_lambda = 0.1;
+  end_game.end_exposure = 0.8;
   std::vector<FrontierConfig> configs{FrontierConfig{FrontierMode::kNearest, CostUtilityForm::kExp, 0.3},
                                       FrontierConfig{FrontierMode::kCostUtility, CostUtilityForm::kExp, 0.3},
-                                      tour_config(1, 1), tour_config(8, 1), tour_config(16, 12)};
+                                      tour_config(1, 1),
+                                      tour_config(8, 1),
+                                      tour_config(16, 12),
+                                      pocket,
+                                      end_game,
+                                      lookahead};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
       const Map map = rooms_map(seed);
@@ -112,6 +249,18 @@ TEST(FrontierPlanner, RejectsBadConfig) {
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
   c = FrontierConfig{};
   c.path_gain_top_k = -2;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.pocket_bonus = -0.5;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.pocket_radius = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.lookahead_top_k = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.end_exposure = 1.5;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
 }
 
