@@ -39,9 +39,9 @@ struct TuneOptions {
   std::vector<int> tour_min_gains{1};
   std::vector<double> pocket_bonuses{0.0};
   std::vector<int> pocket_radii{6};
-  std::vector<double> end_lambdas{-1.0};
+  std::vector<double> end_lambdas{0.1};
   std::vector<double> end_exposures{0.9};
-  std::vector<int> lookahead_top_ks{0};
+  std::vector<int> lookahead_top_ks{4};
   std::vector<double> lookahead_weights{1.0};
   bool all_cells = true;
   bool commit = false;

@@ -30,8 +30,9 @@
 //    between two clusters and stall on some tuning maps.
 // The tour is off by default: on the d1 tuning maps it took more steps than the greedy rule
 // (docs/RESULTS.md, "Global tour").
-// Three refinements of the greedy rule against the same habit, each off unless set (which are on by
-// default, and why, is in docs/RESULTS.md, "Tuning"):
+// Three refinements of the greedy rule against the same habit; the end-game lambda and the lookahead are
+// on by default, as together they measured best on the 400 d1 tuning maps, and the pocket bonus is off, as
+// it measured worse (docs/RESULTS.md, "Tuning"):
 //  - `pocket_bonus` b: a viewpoint of an unknown cell is a candidate whose rays would cross it; an unknown
 //    cell whose every viewpoint lies within `pocket_radius` steps of the agent is a pocket cell (once the
 //    agent walks on, only a walk back exposes it), and counts 1 + b in a candidate's utility. Only
@@ -72,9 +73,9 @@ struct FrontierConfig {
   int tour_min_gain = 1;          // tour: clusters whose best cell exposes fewer of their cells wait till last
   double pocket_bonus = 0.0;      // > 0: a pocket cell (every viewpoint within pocket_radius) counts 1 + this
   int pocket_radius = 6;          // pocket: steps from the agent that hold every cell seeing the unknown cell
-  double end_lambda = -1.0;       // >= 0: the lambda once the known exposure reaches end_exposure (< 0: off)
+  double end_lambda = 0.1;        // >= 0: the lambda once the known exposure reaches end_exposure (< 0: off)
   double end_exposure = 0.9;      // end game: known exposure (exposed / building cells) at which end_lambda applies
-  int lookahead_top_k = 0;        // > 0: re-rank this many best goals by the best second goal after them
+  int lookahead_top_k = 4;        // > 0: re-rank this many best goals by the best second goal after them
   double lookahead_weight = 1.0;  // lookahead: weight of the second goal's score
 };
 

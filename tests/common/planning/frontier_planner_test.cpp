@@ -195,7 +195,8 @@ DrawnState corridor_with_alcoves(const std::vector<std::array<int, 3>>& alcoves)
 TEST(FrontierPlanner, LookaheadPrefersTheGoalWithAGoodSecondGoalAfterIt) {
   // Right: one alcove of 4 cells. Left: a 3-cell alcove, and a 6 x 3 one a few steps beyond it.
   const DrawnState s = corridor_with_alcoves({{25, 4, 1}, {13, 3, 1}, {5, 6, 3}});
-  FrontierConfig c;  // no lookahead: the right alcove (goal x = 24) beats the near left one
+  FrontierConfig c;
+  c.lookahead_top_k = 0;  // no lookahead: the right alcove (goal x = 24) beats the near left one
   EXPECT_EQ(first_goal(c, s).x, 24);
   c.lookahead_top_k = c.path_gain_top_k;  // left and right goals both among the first goals weighed
   EXPECT_EQ(first_goal(c, s).x, 16) << "the near left alcove, then the big one beyond it";
@@ -207,7 +208,10 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   FrontierConfig pocket;
   pocket.pocket_bonus = 2.0;
   FrontierConfig lookahead;
-  lookahead.lookahead_top_k = 4;
+  lookahead.lookahead_top_k = 32;
+  FrontierConfig greedy;  // the greedy rule alone (the default looks ahead and has an end game)
+  greedy.lookahead_top_k = 0;
+  greedy.end_lambda = -1.0;
   FrontierConfig end_game;
   end_game.end_lambda = 0.1;
   end_game.end_exposure = 0.8;
@@ -218,7 +222,8 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
                                       tour_config(16, 12),
                                       pocket,
                                       end_game,
-                                      lookahead};
+                                      lookahead,
+                                      greedy};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
       const Map map = rooms_map(seed);
