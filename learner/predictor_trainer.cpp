@@ -63,15 +63,6 @@ struct Batch {
   std::vector<std::uint8_t> observed, obstacle, building;  // one sample after its symmetry
 };
 
-enum class LossCells { kUnobserved, kBuilding, kAll };
-
-LossCells loss_cells(const std::string& s) {
-  if (s == "unobserved") return LossCells::kUnobserved;
-  if (s == "building") return LossCells::kBuilding;
-  if (s == "all") return LossCells::kAll;
-  throw std::invalid_argument(fmt::format("loss_cells = '{}' (unobserved | building | all)", s));
-}
-
 void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std::span<const int> symmetries,
               int canvas, const PredictorTrainConfig& c, Batch& b) {
   const int n = static_cast<int>(picks.size());
@@ -83,7 +74,7 @@ void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std
   b.mask.assign(plane * picks.size(), 0);
   b.unobserved.assign(plane * picks.size(), 0);
   b.weights.assign(plane * picks.size(), 0.0F);
-  const LossCells mode = loss_cells(c.loss_cells);
+  const LossCells mode = parse_loss_cells(c.loss_cells);
   for (int k = 0; k < n; ++k) {
     const predict::Sample& s = d.samples[picks[static_cast<std::size_t>(k)]];
     const Map& m = d.maps[static_cast<std::size_t>(s.map)];
@@ -107,12 +98,33 @@ void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std
         const std::size_t o = static_cast<std::size_t>(k) * plane + static_cast<std::size_t>(y * canvas + x);
         const bool inside = b.building[i] != 0;
         b.unobserved[o] = inside && unknown ? 1 : 0;
-        const bool counted = mode == LossCells::kAll || (inside && (unknown || mode == LossCells::kBuilding));
-        b.mask[o] = counted ? 1 : 0;
-        b.weights[o] = (unknown ? 1.0F : c.observed_weight) * (wall ? c.obstacle_weight : 1.0F);
+        const CellLoss l = cell_loss(mode, c, inside, !unknown, wall);
+        b.mask[o] = l.counted ? 1 : 0;
+        b.weights[o] = l.weight;
       }
     }
   }
+}
+
+// make_dataset, or with dataset_cache set the samples of DATASET_CACHE/name when their key matches (a file for
+// another key is an error naming it); a dataset made here is written there.
+predict::Dataset cached_dataset(std::vector<Map> maps, const predict::DatasetConfig& dc, const PredictorTrainConfig& c,
+                                const char* name) {
+  if (c.dataset_cache.empty()) return predict::make_dataset(std::move(maps), dc, c.dataset_threads);
+  const std::filesystem::path file = std::filesystem::path(c.dataset_cache) / name;
+  const std::string key = predict::dataset_key(maps, dc);
+  if (std::filesystem::exists(file)) {
+    predict::Dataset d;
+    d.samples = predict::read_samples(file, key, maps);
+    d.maps = std::move(maps);
+    spdlog::info("dataset: read {} observations from {}", d.samples.size(), file.string());
+    return d;
+  }
+  predict::Dataset d = predict::make_dataset(std::move(maps), dc, c.dataset_threads);
+  std::filesystem::create_directories(file.parent_path());
+  predict::write_samples(file, key, d.samples);
+  spdlog::info("dataset: wrote {} observations to {}", d.samples.size(), file.string());
+  return d;
 }
 
 struct ValidationLoss {
@@ -178,6 +190,19 @@ TrainState state_from(const nn::Metadata& m, const std::filesystem::path& path) 
 
 }  // namespace
 
+LossCells parse_loss_cells(const std::string& s) {
+  if (s == "unobserved") return LossCells::kUnobserved;
+  if (s == "building") return LossCells::kBuilding;
+  if (s == "all") return LossCells::kAll;
+  throw std::invalid_argument(fmt::format("loss_cells = '{}' (unobserved | building | all)", s));
+}
+
+CellLoss cell_loss(LossCells mode, const PredictorTrainConfig& c, bool in_building, bool observed, bool obstacle) {
+  const bool counted = mode == LossCells::kAll || (in_building && (!observed || mode == LossCells::kBuilding));
+  if (!counted) return {};
+  return {.counted = true, .weight = (observed ? c.observed_weight : 1.0F) * (obstacle ? c.obstacle_weight : 1.0F)};
+}
+
 std::vector<double> parse_list(const std::string& text, const std::string& field) {
   std::vector<double> out;
   std::stringstream in(text);
@@ -213,6 +238,8 @@ ConfigTable predictor_train_config_table(PredictorTrainConfig& c) {
   t.add("nearest_frontier", &c.nearest_frontier,
         "dataset: frontier episodes use the nearest-frontier planner (cheaper)");
   t.add("dataset_threads", &c.dataset_threads, "threads making the dataset and the tuning observations");
+  t.add("dataset_cache", &c.dataset_cache,
+        "folder for the made datasets (train.samples, validation.samples), reused when their key matches; empty = off");
   t.add("augment", &c.augment, "random flips and quarter turns of every drawn sample");
   t.add("batch_size", &c.batch_size, "samples per Adam step");
   t.add("learning_rate", &c.learning_rate, "Adam step size at the start");
@@ -247,7 +274,7 @@ void validate(const PredictorTrainConfig& c) {
   if (c.total_steps < 1) fail("total_steps", c.total_steps);
   if (!(c.max_minutes >= 0.0)) fail("max_minutes", c.max_minutes);
   if (!(c.max_grad_norm >= 0.0F)) fail("max_grad_norm", c.max_grad_norm);
-  (void)loss_cells(c.loss_cells);
+  (void)parse_loss_cells(c.loss_cells);
   if (!(c.observed_weight >= 0.0F) || !(c.obstacle_weight > 0.0F))
     fail("observed_weight / obstacle_weight", c.observed_weight);
   if (c.threads < 1 || c.threads > 64) fail("threads", c.threads);
@@ -309,8 +336,8 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   }
 
   auto t0 = Clock::now();
-  const predict::Dataset train = predict::make_dataset(std::move(train_maps), dataset_config(c, 1), c.dataset_threads);
-  const predict::Dataset val = predict::make_dataset(val_maps, dataset_config(c, 2), c.dataset_threads);
+  const predict::Dataset train = cached_dataset(std::move(train_maps), dataset_config(c, 1), c, "train.samples");
+  const predict::Dataset val = cached_dataset(val_maps, dataset_config(c, 2), c, "validation.samples");
   spdlog::info(
       "dataset: {} training observations from {} maps, {} validation observations from {} maps, {:.0f}s; "
       "{} parameters, input {}x{}",

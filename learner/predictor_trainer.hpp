@@ -34,6 +34,8 @@ struct PredictorTrainConfig {
   double random_walk_fraction = 0.3;          // dataset: share of random-walk episodes
   bool nearest_frontier = false;              // dataset: frontier episodes use the nearest-frontier planner (cheaper)
   int dataset_threads = 1;                    // threads making the dataset and the tuning observations
+  std::string dataset_cache;                  // folder of the made datasets (train.samples, validation.samples):
+                                              // read when their key matches, else made and written (empty = off)
   bool augment = true;                        // random flips and quarter turns per drawn sample
   int batch_size = 32;                        // samples per Adam step
   float learning_rate = 1e-3F;                // Adam step size at the start
@@ -54,6 +56,20 @@ struct PredictorTrainConfig {
   std::string tune_levels = "0.25,0.5,0.75";  // δ tuner: exposure levels of the frontier observations
   int tune_maps = 100;                        // δ tuner: validation maps used (0 = all)
 };
+
+enum class LossCells { kUnobserved, kBuilding, kAll };
+// "unobserved" | "building" | "all"; throws std::invalid_argument naming loss_cells otherwise.
+[[nodiscard]] LossCells parse_loss_cells(const std::string& text);
+
+// The loss of one cell: whether it is counted (mode: unobserved building cells, all building cells, or every
+// cell of the map) and its weight, observed_weight for an observed cell times obstacle_weight for an
+// obstacle (an unobserved free cell weighs 1; a cell not counted weighs 0).
+struct CellLoss {
+  bool counted = false;
+  float weight = 0.0F;
+};
+[[nodiscard]] CellLoss cell_loss(LossCells mode, const PredictorTrainConfig& config, bool in_building, bool observed,
+                                 bool obstacle);
 
 [[nodiscard]] ConfigTable predictor_train_config_table(PredictorTrainConfig& config);
 // Throws std::invalid_argument naming the field that is out of range.

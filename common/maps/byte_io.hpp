@@ -1,6 +1,7 @@
 #pragma once
-// Little-endian byte buffers for the map-set file (internal to common/maps). The reader never reads past
-// its buffer: every get checks the remaining length and throws naming the source and what was being read.
+// Little-endian byte buffers for the map-set file and the predictor's samples file (common/predict/dataset.hpp).
+// The reader never reads past its buffer: every get checks the remaining length and throws naming the source
+// and what was being read.
 #include <cstdint>
 #include <span>
 #include <stdexcept>

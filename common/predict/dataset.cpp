@@ -1,6 +1,7 @@
 #include "common/predict/dataset.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -8,8 +9,10 @@
 #include <fmt/format.h>
 
 #include "common/grid/moves.hpp"
+#include "common/maps/byte_io.hpp"
 #include "common/nn/rng.hpp"
 #include "common/planning/frontier_planner.hpp"
+#include "common/util/atomic_file.hpp"
 
 namespace surveyor::predict {
 namespace {
@@ -150,6 +153,90 @@ Dataset make_dataset(std::vector<Map> maps, const DatasetConfig& config, int thr
     for (auto& s : samples) d.samples.push_back(std::move(s));
   }
   return d;
+}
+
+std::string dataset_key(const std::vector<Map>& maps, const DatasetConfig& c) {
+  std::uint64_t h = 0xCBF29CE484222325ULL;  // FNV-1a 64
+  auto feed = [&h](std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) {
+      h ^= (v >> (8 * i)) & 0xFFU;
+      h *= 0x100000001B3ULL;
+    }
+  };
+  for (const Map& m : maps) {
+    feed(static_cast<std::uint64_t>(m.width), 4);
+    feed(static_cast<std::uint64_t>(m.height), 4);
+    feed(static_cast<std::uint64_t>(m.start.x), 4);
+    feed(static_cast<std::uint64_t>(m.start.y), 4);
+    for (std::uint8_t v : m.obstacle) feed(v, 1);
+    for (std::uint8_t v : m.building) feed(v, 1);
+  }
+  return fmt::format(
+      "seed {} episodes_per_map {} snapshots_per_episode {} exposure {}-{} random_walk_fraction {} "
+      "walk_persistence {} max_steps {} random_start {} nearest_frontier {} | {} maps, fingerprint {:016x}",
+      c.seed, c.episodes_per_map, c.snapshots_per_episode, c.min_exposure, c.max_exposure, c.random_walk_fraction,
+      c.walk_persistence, c.max_steps, c.random_start, c.nearest_frontier, maps.size(), h);
+}
+
+namespace {
+constexpr std::string_view kSamplesMagic = "SURVEYOR-SAMPLES 1";
+}  // namespace
+
+void write_samples(const std::filesystem::path& path, const std::string& key, std::span<const Sample> samples) {
+  maps::detail::ByteWriter w;
+  std::size_t bytes = kSamplesMagic.size() + key.size() + 16;
+  for (const Sample& s : samples) bytes += 13 + s.observed.size();
+  w.buffer().reserve(bytes);
+  w.bytes(std::span(reinterpret_cast<const std::uint8_t*>(kSamplesMagic.data()), kSamplesMagic.size()));
+  w.str32(key);
+  w.u64(samples.size());
+  for (const Sample& s : samples) {
+    w.u32(static_cast<std::uint32_t>(s.map));
+    w.u32(std::bit_cast<std::uint32_t>(s.exposure));
+    w.u8(static_cast<std::uint8_t>(s.explorer));
+    w.u32(static_cast<std::uint32_t>(s.observed.size()));
+    w.bytes(s.observed);
+  }
+  write_file_atomically(path, std::as_bytes(std::span(w.buffer())));
+}
+
+std::vector<Sample> read_samples(const std::filesystem::path& path, const std::string& key,
+                                 const std::vector<Map>& maps) {
+  const std::string data = read_file(path);
+  const std::string source = path.string();
+  maps::detail::ByteReader r(std::span(reinterpret_cast<const std::uint8_t*>(data.data()), data.size()), source);
+  const auto magic = r.bytes(std::min(kSamplesMagic.size(), r.remaining()));
+  if (!std::equal(magic.begin(), magic.end(), kSamplesMagic.begin(), kSamplesMagic.end()))
+    throw std::runtime_error(fmt::format("{}: not a samples file (no '{}' header)", source, kSamplesMagic));
+  const std::string file_key = r.str32();
+  if (file_key != key) {
+    throw std::runtime_error(
+        fmt::format("{}: made for another dataset: file key '{}', wanted '{}' (delete it or use another path)", source,
+                    file_key, key));
+  }
+  const std::uint64_t count = r.u64();
+  std::vector<Sample> out;
+  out.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(count, r.remaining() / 13)));
+  for (std::uint64_t i = 0; i < count; ++i) {
+    r.set_context(fmt::format("sample {}", i));
+    Sample s;
+    const std::uint32_t map = r.u32();
+    s.exposure = std::bit_cast<float>(r.u32());
+    const std::uint8_t explorer = r.u8();
+    const std::uint32_t cells = r.u32();
+    if (map >= maps.size() || cells != static_cast<std::uint32_t>(maps[map].cell_count()) || explorer > 1) {
+      throw std::runtime_error(fmt::format("{}: sample {}: map {} with {} cells, explorer {} does not fit the {} maps",
+                                           source, i, map, cells, explorer, maps.size()));
+    }
+    s.map = static_cast<int>(map);
+    s.explorer = static_cast<Explorer>(explorer);
+    const auto b = r.bytes(cells);
+    s.observed.assign(b.begin(), b.end());
+    out.push_back(std::move(s));
+  }
+  if (r.remaining() != 0)
+    throw std::runtime_error(fmt::format("{}: {} bytes after the last sample", source, r.remaining()));
+  return out;
 }
 
 std::vector<Sample> frontier_snapshots(const Map& map, int map_index, std::span<const double> levels,

@@ -12,7 +12,9 @@
 // Deterministic: episode e of map i draws from its own stream derived from (seed, i, e), so the dataset is
 // the same at any thread count.
 #include <cstdint>
+#include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "common/grid/map.hpp"
@@ -52,6 +54,21 @@ struct Dataset {
 };
 
 [[nodiscard]] Dataset make_dataset(std::vector<Map> maps, const DatasetConfig& config, int threads = 1);
+
+// What a dataset is made from, as one line: every DatasetConfig field and a 64-bit FNV-1a fingerprint of the
+// maps (sizes, starts, obstacle and building cells). Two datasets with the same key are the same samples
+// (make_dataset is deterministic), as long as the explorers' code is unchanged.
+[[nodiscard]] std::string dataset_key(const std::vector<Map>& maps, const DatasetConfig& config);
+
+// A samples file (train-predictor's dataset_cache): "SURVEYOR-SAMPLES 1" | str32 key | u64 count | per
+// sample: u32 map | u32 exposure (float bits) | u8 explorer | u32 cells | cells bytes; little-endian, written
+// atomically (common/util/atomic_file.hpp).
+void write_samples(const std::filesystem::path& path, const std::string& key, std::span<const Sample> samples);
+// Reads a samples file written for `key` over `maps`. Throws std::runtime_error naming the file when it is
+// missing, damaged or truncated, was written for another key (both keys in the message), or holds a sample
+// whose map index or cell count does not fit `maps`.
+[[nodiscard]] std::vector<Sample> read_samples(const std::filesystem::path& path, const std::string& key,
+                                               const std::vector<Map>& maps);
 
 // The evaluation protocol: the cost-utility frontier planner from the map's own start, one snapshot when
 // the exposure first reaches each of `levels` (ascending). A level the planner never reaches within

@@ -71,6 +71,43 @@ TEST(PredictorCli, TrainsTunesEvaluatesAndResumes) {
   EXPECT_NE(r.output.find("trained 6 steps"), std::string::npos) << r.output;
 }
 
+// The losses of every metrics.jsonl record (the timings differ between runs).
+std::string losses_of(const std::string& metrics) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < metrics.size()) {
+    const std::size_t end = metrics.find('\n', at);
+    const auto j = nlohmann::json::parse(metrics.substr(at, end - at));
+    if (j.contains("losses/train"))
+      out += j.at("losses/train").dump() + " " + j.at("losses/val").dump() + " " +
+             j.at("losses/val_bce_unobserved").dump() + "\n";
+    at = end + 1;
+  }
+  return out;
+}
+
+TEST(PredictorCli, ADatasetCacheIsWrittenOnceThenReadGivingTheSameTrainingAndAnotherSeedIsRefused) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 5 --seed 1 --out " + set).exit_code, 0);
+  const std::string cache = " --dataset_cache=" + dir.file("cache").string();
+  auto r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + dir.file("a").string() + kTiny + cache);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("dataset: wrote"), std::string::npos) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(dir.file("cache/train.samples")));
+  ASSERT_TRUE(std::filesystem::exists(dir.file("cache/validation.samples")));
+  r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + dir.file("b").string() + kTiny + cache);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("dataset: read"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("dataset: wrote"), std::string::npos) << r.output;
+  const std::string a = losses_of(read_file(dir.file("a/metrics.jsonl")));
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, losses_of(read_file(dir.file("b/metrics.jsonl"))));
+  expect_cli_failure(dir,
+                     "train-predictor --maps " + set + " --out " + dir.file("c").string() + kTiny + cache + " --seed=2",
+                     "train.samples: made for another dataset");
+}
+
 TEST(PredictorCli, BadInputsExitOneNamingTheFileOrField) {
   TempDir dir;
   const std::string set = dir.file("d1.maps").string();

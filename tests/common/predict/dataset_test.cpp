@@ -9,6 +9,8 @@
 #include "common/models/map_predictor.hpp"
 #include "common/predict/dataset.hpp"
 #include "common/predict/evaluate.hpp"
+#include "common/util/atomic_file.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace surveyor::predict {
 namespace {
@@ -89,6 +91,52 @@ TEST(Dataset, FrontierSnapshotsReachEachLevelInOrder) {
   EXPECT_EQ(grouped[1].samples.size(), 2U);
   EXPECT_EQ(grouped[1].samples[1].map, 1);
   EXPECT_EQ(grouped[0].samples[0].observed, s[0].observed);
+}
+
+std::string error_of_read(const std::filesystem::path& path, const std::string& key, const std::vector<Map>& maps) {
+  try {
+    (void)read_samples(path, key, maps);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SamplesFile, RoundTripsAndRefusesAnotherKeyATruncatedFileAndSamplesThatDoNotFitTheMaps) {
+  const auto maps = d1_maps(3);
+  const Dataset d = make_dataset(maps, small_config(5), 1);
+  const std::string key = dataset_key(maps, small_config(5));
+  testing::TempDir dir;
+  const auto file = dir.file("train.samples");
+  write_samples(file, key, d.samples);
+  Dataset back{maps, read_samples(file, key, maps)};
+  EXPECT_TRUE(same(d, back));
+
+  // The key changes with any config field and with the maps.
+  DatasetConfig other = small_config(5);
+  other.episodes_per_map = 2;
+  EXPECT_NE(dataset_key(maps, other), key);
+  EXPECT_NE(dataset_key(d1_maps(2), small_config(5)), key);
+  Map changed = maps[2];
+  changed.obstacle[changed.obstacle.size() / 2] ^= 1;
+  EXPECT_NE(dataset_key({maps[0], maps[1], changed}, small_config(5)), key);
+  EXPECT_EQ(dataset_key(maps, small_config(5)), key);
+
+  std::string e = error_of_read(file, dataset_key(maps, other), maps);
+  EXPECT_NE(e.find("train.samples: made for another dataset"), std::string::npos) << e;
+  const std::string bytes = read_file(file);
+  const auto cut = dir.write("cut.samples", bytes.substr(0, bytes.size() - 7));
+  e = error_of_read(cut, key, maps);
+  EXPECT_NE(e.find("cut.samples: data ends early in sample"), std::string::npos) << e;
+  const auto junk = dir.write("junk.samples", "not a samples file at all");
+  e = error_of_read(junk, key, maps);
+  EXPECT_NE(e.find("junk.samples: not a samples file"), std::string::npos) << e;
+  // A sample of map 2 read against two maps (same key, to reach the per-sample check).
+  const std::vector<Map> fewer{maps[0], maps[1]};
+  e = error_of_read(file, key, fewer);
+  EXPECT_NE(e.find("does not fit the 2 maps"), std::string::npos) << e;
+  e = error_of_read(dir.file("missing.samples"), key, maps);
+  EXPECT_NE(e.find("missing.samples"), std::string::npos) << e;
 }
 
 TEST(Dataset, BadConfigNamesTheField) {
