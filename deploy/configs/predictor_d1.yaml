@@ -1,21 +1,26 @@
 # Map predictor for d1 (docs/PREDICTOR.md, docs/RESULTS.md): the paper's 11 + 11-layer autoencoder with skips at
-# half its default widths (224k parameters, about 4x fewer FLOPs), sized for ~30-45 min on the shared 2-core host.
-# surveyor train-predictor --maps out/d1_train1000.mapset --out out/runs_pred/predictor_d1 --config deploy/configs/predictor_d1.yaml
+# half its default widths (224k parameters, about 4x fewer FLOPs), sized for the shared 2-core host.
+# Dataset: all 1800 seed-1 maps (the last 180 validate), 12 episodes per map from random starts, 10 snapshots each,
+# made once into dataset_cache (about 4 KB per observation) and read back by later runs and --resume.
+# surveyor maps generate --kind d1 --count 1800 --seed 1 --out out/d1_train.mapset
+# surveyor train-predictor --maps out/d1_train.mapset --out out/runs_pred/predictor_d1 --config deploy/configs/predictor_d1.yaml
 channels: "8,16,16,32,32,32,32,48,48,48,48"
 strides: "1,2,1,2,1,2,1,2,1,2,1"
 validation_fraction: 0.1
 seed: 1
-snapshots_per_episode: 8
+episodes_per_map: 12
+snapshots_per_episode: 10
 random_walk_fraction: 0.3
 nearest_frontier: true
 dataset_threads: 2
+dataset_cache: out/pred_cache/d1_train_e12s10
 threads: 2
 batch_size: 16
 learning_rate: 0.001
 total_steps: 100000
-max_minutes: 28
-eval_every: 200
-validation_samples: 128
+max_minutes: 40
+eval_every: 250
+validation_samples: 256
 tune_maps: 50
-checkpoint_seconds: 240
-log_seconds: 20
+checkpoint_seconds: 120
+log_seconds: 30
