@@ -14,6 +14,7 @@ namespace {
 
 std::vector<Map> d1_maps(int n) {
   std::vector<Map> maps;
+  maps.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) maps.push_back(maps::generate_map(maps::MapKind::kD1, 100, i));
   return maps;
 }

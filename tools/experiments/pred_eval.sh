@@ -9,7 +9,8 @@
 # Each run also goes with the paper's D1 deltas (0.93 / 0.95) in place of the checkpoint's, as the row
 # frontier+pred-delta (a fixed value from the paper, not tuned here), and with the δs that
 # `tune-predictor --planning` chose on the tuning maps (seed 100) for >= 99% map accuracy (docs/RESULTS.md,
-# "δs tuned for planning": 0.8 / 0.8 at 98%, 0.93 / 0.85 at 85%; override with TUNED_98 / TUNED_85="DF DO").
+# "δs tuned for planning", re-tuned for the retrained checkpoint: 0.8 / 0.9 at 98%, 0.9 / 0.85 at 85%;
+# override with TUNED_98 / TUNED_85="DF DO").
 # Runs under nice, 2 threads.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -39,7 +40,7 @@ for kind in $kinds; do
       "$out/${kind}_${target}_pred_paper_deltas.json" | tee "$out/${kind}_${target}_compare.txt"
   done
   for target in 0.98 0.85; do
-    if [[ $target == 0.98 ]]; then read -r df dob <<<"${TUNED_98:-0.8 0.8}"; else read -r df dob <<<"${TUNED_85:-0.93 0.85}"; fi
+    if [[ $target == 0.98 ]]; then read -r df dob <<<"${TUNED_98:-0.8 0.9}"; else read -r df dob <<<"${TUNED_85:-0.9 0.85}"; fi
     run "$kind" $target pred_tuned --planner frontier+pred --predictor "$predictor" --delta-free "$df" --delta-obstacle "$dob"
     $bin eval --compare "$out/${kind}_${target}_frontier.json" "$out/${kind}_${target}_pred_tuned.json" \
       | tee "$out/${kind}_${target}_compare_tuned.txt"
