@@ -12,12 +12,8 @@
 namespace surveyor::learner {
 namespace {
 
-std::vector<Map> d1_maps(int n) {
-  std::vector<Map> maps;
-  maps.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) maps.push_back(maps::generate_map(maps::MapKind::kD1, 100, i));
-  return maps;
-}
+// Tuning-seed d1 buildings (generate_map_set: maps 0 .. n-1 of the seed).
+std::vector<Map> d1_maps(int n) { return maps::generate_map_set(maps::MapKind::kD1, n, 100).maps; }
 
 TEST(EndgameStarts, TheFrontierTeacherFinishesTheEpisode) {
   const Map map = d1_maps(1).front();

@@ -15,12 +15,7 @@
 namespace surveyor::predict {
 namespace {
 
-std::vector<Map> d1_maps(int n) {
-  std::vector<Map> maps;
-  maps.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) maps.push_back(maps::generate_map(maps::MapKind::kD1, 7, i));
-  return maps;
-}
+std::vector<Map> d1_maps(int n) { return maps::generate_map_set(maps::MapKind::kD1, n, 7).maps; }
 
 DatasetConfig small_config(std::uint64_t seed) {
   return {.seed = seed,
