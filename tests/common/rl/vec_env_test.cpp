@@ -209,14 +209,24 @@ TEST(VecEnv, EndgameStartsAreDeterministicAndRestoreBitForBit) {
 
 TEST(VecEnv, EndgameStartsNeedATeacherAndALevelBelowOne) {
   const std::vector<Map> maps{testing::empty_room(12, 10)};
+  auto expect_error = [&](const VecEnvConfig& c, const std::string& needle) {
+    try {
+      const VecEnv env(c, maps);
+      FAIL() << "accepted a config with " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
   VecEnvConfig c = endgame_config(0.5);
   c.endgame.teacher = nullptr;
-  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
-  c = endgame_config(1.5);
-  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
+  expect_error(c, "endgame starts need a teacher");
+  expect_error(endgame_config(1.5), "endgame fraction 1.5 is outside [0, 1]");
   c = endgame_config(0.5);
   c.endgame.max_exposure = 1.0;
-  EXPECT_THROW(VecEnv(c, maps), std::invalid_argument);
+  expect_error(c, "endgame exposures [0.7, 1]");
+  c = endgame_config(1.0);
+  c.endgame.teacher = [](const Map&) { return std::vector<std::uint8_t>{9}; };
+  expect_error(c, "the endgame teacher's move 0 is 9");
 }
 
 }  // namespace
