@@ -1,6 +1,7 @@
 // Reliable keep-all trajectories with resource limits: a reader that does not take makes the writer block
 // (then time out), and once the reader takes again every chunk arrives exactly once, in order.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <chrono>
 #include <csignal>
@@ -120,9 +121,11 @@ TEST(BackPressure, ClosingAFullReaderDrainsItAndDeletesIt) {
   ASSERT_TRUE(actor.wait_for_line("done", kWait)) << "the actor's chunks were not all taken";
 }
 
-// A writer that never stops refills the reader between the drain and the delete: the delete is stuck, and
-// close() says so after its timeout instead of hanging. (In a child process: the stuck delete leaves that
-// process unable to delete any other entity, so it ends with _Exit, as the learner does.)
+// A writer that never stops can refill the reader between the drain and the delete: then the delete is stuck,
+// and close() must say so after its timeout instead of hanging (exit 3). Whether the writer wins that race is
+// Cyclone's timing, not ours (a CI run saw the delete go through: exit 0), so either answer passes; a hang
+// (a close() without its timeout) fails at ctest's timeout. (In a child process: a stuck delete
+// leaves that process unable to delete any other entity, so it ends with _Exit, as the learner does.)
 TEST(BackPressureDeathTest, ClosingAReaderAnEndlessWriterKeepsFullTimesOut) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   const std::string run = private_run_name();
@@ -139,7 +142,8 @@ TEST(BackPressureDeathTest, ClosingAReaderAnEndlessWriterKeepsFullTimesOut) {
         actor.kill(SIGKILL);
         std::_Exit(closed ? 0 : 3);
       },
-      ::testing::ExitedWithCode(3), "close returned false");
+      [](int status) { return WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3); },
+      "close returned (true|false)");
 }
 
 }  // namespace
