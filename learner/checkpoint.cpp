@@ -63,7 +63,7 @@ models::ActorCriticConfig network_config(const PpoConfig& config) {
 std::unique_ptr<rl::Policy> make_policy(const PpoConfig& config, int threads) {
   auto model = std::make_unique<models::ActorCritic>(network_config(config), threads);
   model->initialize(config.seed);
-  return std::make_unique<rl::Policy>(std::move(model), vec_env_config(config, 1, 0).observation);
+  return learner::make_policy(std::move(model), config);
 }
 
 void save_policy_checkpoint(const std::filesystem::path& path, const rl::Policy& policy, const nn::Adam* adam,
@@ -118,7 +118,7 @@ LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threa
                     path.string(), actual.height, actual.width, actual.channels, actual.input_scale, expected.height,
                     expected.width, expected.channels, expected.input_scale));
   }
-  out.policy = std::make_unique<rl::Policy>(std::move(loaded.model), vec_env_config(out.info.config, 1, 0).observation);
+  out.policy = make_policy(std::move(loaded.model), out.info.config);
   out.optimizer = std::move(loaded.optimizer);
   return out;
 }

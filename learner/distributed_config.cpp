@@ -77,6 +77,7 @@ wire::ChunkLimits chunk_limits(const PpoConfig& config) {
   limits.obs_channels = static_cast<std::uint32_t>(vec_env_config(config, 1, 0).observation.channels());
   limits.obs_height = static_cast<std::uint32_t>(config.obs_output);
   limits.obs_width = static_cast<std::uint32_t>(config.obs_output);
+  limits.hints = config.frontier_prior > 0.0F;
   return limits;
 }
 

@@ -65,7 +65,7 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
       labels[static_cast<std::size_t>(i)] = a ? *a : static_cast<int>(rng.next() % rl::kNumActions);
     }
     if (driver != nullptr) {
-      driver->act(envs.observations(), n, rng, actions, log_probs, values);
+      driver->act(envs.observations(), n, rng, actions, log_probs, values, envs.hints());
     } else {
       actions = labels;
     }

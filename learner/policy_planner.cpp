@@ -7,7 +7,11 @@
 namespace surveyor::learner {
 
 PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPlannerOptions& options)
-    : policy_(std::move(policy)), options_(options), fallback_(options.fallback), rng_(options.seed) {
+    : policy_(std::move(policy)),
+      options_(options),
+      fallback_(options.fallback),
+      hint_planner_(planning::FrontierConfig{}),
+      rng_(options.seed) {
   const sim::ObservationConfig& o = policy_->observation();
   observation_.resize(static_cast<std::size_t>(o.bytes()));
   scratch_.resize(o.scratch_bytes());
@@ -15,6 +19,7 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
 
 std::string PolicyPlanner::name() const {
   std::string n = options_.sample ? "ppo (sampled)" : "ppo (greedy)";
+  if (policy_->uses_hints()) n += fmt::format(", frontier prior {}", policy_->hint_weight());
   if (options_.fallback_after > 0)
     n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);
   return n;
@@ -22,6 +27,7 @@ std::string PolicyPlanner::name() const {
 
 void PolicyPlanner::reset() {
   fallback_.reset();
+  hint_planner_.reset();
   last_exposed_ = -1;
   stalled_moves_ = 0;
   falling_back_ = false;
@@ -45,12 +51,19 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
     // Nothing left for the frontier planner to reach: let the policy move (the episode ends at the limit).
   }
   sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_);
+  std::uint8_t hint = rl::kNoHint;
+  if (policy_->uses_hints()) {
+    const std::optional<int> h = hint_planner_.act(input);
+    if (h) hint = static_cast<std::uint8_t>(*h);
+  }
+  const std::span<const std::uint8_t> hints =
+      policy_->uses_hints() ? std::span<const std::uint8_t>(&hint, 1) : std::span<const std::uint8_t>{};
   int action = 0;
   if (options_.sample) {
     float log_prob = 0.0F, value = 0.0F;
-    policy_->act(observation_, 1, rng_, std::span(&action, 1), std::span(&log_prob, 1), std::span(&value, 1));
+    policy_->act(observation_, 1, rng_, std::span(&action, 1), std::span(&log_prob, 1), std::span(&value, 1), hints);
   } else {
-    policy_->act_greedy(observation_, 1, std::span(&action, 1));
+    policy_->act_greedy(observation_, 1, std::span(&action, 1), hints);
   }
   return action;
 }

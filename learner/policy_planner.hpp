@@ -9,6 +9,9 @@
 // new cell made the fallback nearly useless: the frontier planner exposes a cell within a move or two and
 // the policy walked straight back into the place where it stalled.) The number of fallback moves is
 // reported, so a result that leans on the baseline shows it.
+//
+// A policy with an action prior (rl::Policy::uses_hints) gets its hint from its own frontier planner with
+// the default settings, asked at every state of the episode as in training (rl::VecEnv).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -45,6 +48,7 @@ class PolicyPlanner final : public planning::Planner {
   std::unique_ptr<rl::Policy> policy_;
   PolicyPlannerOptions options_;
   planning::FrontierPlanner fallback_;
+  planning::FrontierPlanner hint_planner_;
   nn::Rng rng_;
   std::vector<std::uint8_t> observation_, scratch_;
   int last_exposed_ = -1;

@@ -24,6 +24,11 @@ std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& e
   return moves;
 }
 
+std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network, const PpoConfig& config) {
+  return std::make_unique<rl::Policy>(std::move(network), vec_env_config(config, 1, 0).observation,
+                                      config.frontier_prior);
+}
+
 ConfigTable ppo_config_table(PpoConfig& c) {
   ConfigTable t;
   t.add("target_exposure", &c.target_exposure, "episode succeeds at this exposure, (0, 1]");
@@ -42,6 +47,9 @@ ConfigTable ppo_config_table(PpoConfig& c) {
         "fraction of training episodes started where the frontier planner reached an end-game exposure (0 = off)");
   t.add("endgame_min_exposure", &c.endgame_min_exposure, "lowest exposure of an end-game start");
   t.add("endgame_max_exposure", &c.endgame_max_exposure, "highest exposure of an end-game start (< target_exposure)");
+  t.add("frontier_prior", &c.frontier_prior,
+        "action prior: added to the logit of the frontier planner's move (0 = off, the paper's policy)");
+  t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
   t.add("total_env_steps", &c.total_env_steps, "training budget in env steps");
@@ -99,6 +107,9 @@ void validate(const PpoConfig& c) {
     if (!(c.endgame_max_exposure < c.target_exposure))
       bad("endgame_max_exposure", c.endgame_max_exposure, "must be < target_exposure");
   }
+  if (!(c.frontier_prior >= 0.0F && c.frontier_prior <= 50.0F))
+    bad("frontier_prior", c.frontier_prior, "is outside [0, 50]");
+  if (c.env_threads < 1 || c.env_threads > 64) bad("env_threads", c.env_threads, "is outside 1..64");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -125,6 +136,10 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.num_envs = num_envs;
   v.seed = seed;
   v.random_start = c.random_start;
+  v.threads = c.env_threads;
+  if (c.frontier_prior > 0.0F) {
+    v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}); };
+  }
   if (c.endgame_fraction > 0.0) {
     v.endgame.fraction = c.endgame_fraction;
     v.endgame.min_exposure = c.endgame_min_exposure;

@@ -3,9 +3,11 @@
 // --key=value overrides, the --config YAML file, the startup log and the JSON stored in checkpoints.
 // Defaults start from CleanRL's PPO (Atari) and were changed only where measured (docs/RESULTS.md).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "common/rl/policy.hpp"
 #include "common/rl/vec_env.hpp"
 #include "common/util/config_table.hpp"
 
@@ -30,6 +32,10 @@ struct PpoConfig {
   double endgame_fraction = 0.0;  // 0 = off (the paper's episodes)
   double endgame_min_exposure = 0.8;
   double endgame_max_exposure = 0.95;
+  // Action prior (rl::Policy): this weight is added to the logit of the frontier planner's move in every
+  // state, so the network learns a residual on the baseline planner. 0 = off (the paper's policy).
+  float frontier_prior = 0.0F;
+  int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.
   int num_envs = 16;                         // environments stepped together (per actor in distributed mode)
   int num_steps = 128;                       // rollout length per env per update
@@ -71,7 +77,11 @@ struct PpoConfig {
 void validate(const PpoConfig& config);
 // The frontier planner's moves from map.start until its episode ends (the end-game starts' teacher).
 [[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config);
-// The simulator / vector-env settings a PPO config implies (with endgame_fraction > 0, the teacher too).
+// The policy a PPO config implies around `network`: its observation settings and action prior.
+[[nodiscard]] std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network,
+                                                      const PpoConfig& config);
+// The simulator / vector-env settings a PPO config implies (with endgame_fraction > 0, the teacher too; with
+// frontier_prior > 0, the frontier planner as the hint planner).
 [[nodiscard]] rl::VecEnvConfig vec_env_config(const PpoConfig& config, int num_envs, std::uint64_t seed);
 
 }  // namespace surveyor::learner

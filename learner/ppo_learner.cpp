@@ -54,6 +54,7 @@ void PpoLearner::gather(std::span<const int> indices) {
   const std::size_t n = indices.size();
   mb_obs_.resize(n * obs_bytes);
   mb_actions_.resize(n);
+  mb_hints_.resize(hints_.empty() ? 0 : n);
   mb_log_probs_.resize(n);
   mb_values_.resize(n);
   mb_advantages_.resize(n);
@@ -62,6 +63,7 @@ void PpoLearner::gather(std::span<const int> indices) {
     const auto i = static_cast<std::size_t>(indices[k]);
     std::memcpy(mb_obs_.data() + k * obs_bytes, observations_.data() + i * obs_bytes, obs_bytes);
     mb_actions_[k] = actions_[i];  // uint8 on the wire, int for the loss
+    if (!hints_.empty()) mb_hints_[k] = hints_[i];
     mb_log_probs_[k] = log_probs_[i];
     mb_values_[k] = values_[i];
     mb_advantages_[k] = advantages_[i];
@@ -80,11 +82,16 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
           fmt::format("PpoLearner::update: chunk {} of '{}' has {}-byte observations, the policy takes {}", c.sequence,
                       c.actor_id, c.observation_size, obs_bytes));
     }
+    if (policy_->uses_hints() && c.hints.size() != c.transitions()) {
+      throw std::invalid_argument(fmt::format("PpoLearner::update: chunk {} of '{}' has {} hints for {} transitions",
+                                              c.sequence, c.actor_id, c.hints.size(), c.transitions()));
+    }
     total += c.transitions();
   }
   if (total == 0) throw std::invalid_argument("PpoLearner::update: no transitions");
   observations_.resize(total * obs_bytes);
   actions_.resize(total);
+  hints_.resize(policy_->uses_hints() ? total : 0);
   log_probs_.resize(total);
   values_.resize(total);
   advantages_.resize(total);
@@ -100,6 +107,7 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
                     std::span(returns_).subspan(offset, n));
     std::memcpy(observations_.data() + offset * obs_bytes, c.observations.data(), n * obs_bytes);
     std::memcpy(actions_.data() + offset, c.actions.data(), n);
+    if (!hints_.empty()) std::memcpy(hints_.data() + offset, c.hints.data(), n);
     std::memcpy(log_probs_.data() + offset, c.log_probs.data(), n * sizeof(float));
     std::memcpy(values_.data() + offset, c.values.data(), n * sizeof(float));
     offset += n;
@@ -150,9 +158,14 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
       }
       gather(std::span<const int>(order).subspan(start, minibatch));
       const int b = static_cast<int>(minibatch);
-      const nn::Tensor& head = policy_->model().forward(mb_obs_, b);
+      const nn::Tensor* head = &policy_->model().forward(mb_obs_, b);
+      if (policy_->uses_hints()) {  // the prior is a constant shift of the logits: same gradient, new log-probs
+        biased_head_ = *head;
+        policy_->add_prior(biased_head_.values(), mb_hints_);
+        head = &biased_head_;
+      }
       const nn::PpoLossMetrics m =
-          nn::ppo_loss(head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
+          nn::ppo_loss(*head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
                        loss_config, grad_);
       params.zero_grads();
       policy_->model().backward(grad_);

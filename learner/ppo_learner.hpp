@@ -59,11 +59,13 @@ class PpoLearner {
   nn::Rng rng_;  // minibatch shuffling
   // The flattened batch.
   std::vector<std::uint8_t> observations_;
-  std::vector<std::uint8_t> actions_;
+  std::vector<std::uint8_t> actions_, hints_;
   std::vector<float> log_probs_, values_, advantages_, returns_;
   // One minibatch.
   std::vector<std::uint8_t> mb_obs_;
   std::vector<int> mb_actions_;
+  std::vector<std::uint8_t> mb_hints_;
+  nn::Tensor biased_head_;  // the minibatch's network outputs with the action prior added
   std::vector<float> mb_log_probs_, mb_values_, mb_advantages_, mb_returns_;
   nn::Tensor grad_;
   // The state before an abandonable update, restored if it is abandoned.

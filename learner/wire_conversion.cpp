@@ -11,6 +11,8 @@
 
 namespace surveyor::learner {
 
+static_assert(wire::kNoHint == rl::kNoHint && wire::kNumActions == rl::kNumActions);
+
 void to_wire(const rl::RolloutChunk& c, int obs_side, wire::TrajectoryChunk& out) {
   const int pixels = obs_side * obs_side;
   if (obs_side <= 0 || c.observation_size <= 0 || c.observation_size % pixels != 0) {
@@ -29,6 +31,7 @@ void to_wire(const rl::RolloutChunk& c, int obs_side, wire::TrajectoryChunk& out
   out.obs_encoding = encoded.encoding;
   out.observations = std::move(encoded.bytes);
   out.actions.assign(c.actions.begin(), c.actions.end());
+  out.hints.assign(c.hints.begin(), c.hints.end());
   out.log_probs.assign(c.log_probs.begin(), c.log_probs.end());
   out.values.assign(c.values.begin(), c.values.end());
   out.rewards.assign(c.rewards.begin(), c.rewards.end());
@@ -55,6 +58,7 @@ void from_wire(const wire::TrajectoryChunk& c, rl::RolloutChunk& out) {
     throw std::invalid_argument(fmt::format("from_wire: chunk {} of '{}': {}", c.chunk_seq, c.actor_id, e.what()));
   }
   std::copy(c.actions.begin(), c.actions.end(), out.actions.begin());
+  out.hints.assign(c.hints.begin(), c.hints.end());
   std::copy(c.log_probs.begin(), c.log_probs.end(), out.log_probs.begin());
   std::copy(c.values.begin(), c.values.end(), out.values.begin());
   std::copy(c.rewards.begin(), c.rewards.end(), out.rewards.begin());

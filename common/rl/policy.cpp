@@ -1,5 +1,6 @@
 #include "common/rl/policy.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -8,9 +9,11 @@
 
 namespace surveyor::rl {
 
-Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation)
-    : model_(std::move(model)), observation_(observation) {
+Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation, float hint_weight)
+    : model_(std::move(model)), observation_(observation), hint_weight_(hint_weight) {
   sim::validate_observation_config(observation_);
+  if (!(hint_weight >= 0.0F && std::isfinite(hint_weight)))
+    throw std::invalid_argument(fmt::format("Policy: hint weight {} must be finite and >= 0", hint_weight));
   const models::ActorCriticConfig& c = model_->config();
   if (c.height != observation_.output || c.width != observation_.output || c.channels != observation_.channels() ||
       c.num_actions != kNumActions) {
@@ -20,7 +23,7 @@ Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::Observatio
   }
 }
 
-std::span<const float> Policy::forward(std::span<const std::uint8_t> observations, int batch) {
+std::span<const float> Policy::network_forward(std::span<const std::uint8_t> observations, int batch) {
   const auto bytes = static_cast<std::size_t>(observation_.bytes());
   if (observations.size() != bytes * static_cast<std::size_t>(batch)) {
     throw std::invalid_argument(fmt::format("Policy::forward: {} bytes for a batch of {} images of {} bytes",
@@ -29,9 +32,33 @@ std::span<const float> Policy::forward(std::span<const std::uint8_t> observation
   return model_->forward(observations, batch).values();
 }
 
+std::span<const float> Policy::forward(std::span<const std::uint8_t> observations, int batch,
+                                       std::span<const std::uint8_t> hints) {
+  const std::span<const float> out = network_forward(observations, batch);
+  if (!uses_hints()) return out;
+  biased_.assign(out.begin(), out.end());
+  add_prior(biased_, hints);
+  return biased_;
+}
+
+void Policy::add_prior(std::span<float> outputs, std::span<const std::uint8_t> hints) const {
+  if (!uses_hints()) return;
+  if (outputs.size() != hints.size() * kNetOutputs) {
+    throw std::invalid_argument(
+        fmt::format("Policy: {} hints for {} network outputs (the policy needs one hint per observation)", hints.size(),
+                    outputs.size() / kNetOutputs));
+  }
+  for (std::size_t i = 0; i < hints.size(); ++i) {
+    if (hints[i] == kNoHint) continue;
+    if (hints[i] >= kNumActions)
+      throw std::invalid_argument(fmt::format("Policy: hint {} is {}, not a move 0..7 or {}", i, hints[i], kNoHint));
+    outputs[i * kNetOutputs + hints[i]] += hint_weight_;
+  }
+}
+
 void Policy::act(std::span<const std::uint8_t> observations, int batch, nn::Rng& rng, std::span<int> actions,
-                 std::span<float> log_probs, std::span<float> values) {
-  const std::span<const float> out = forward(observations, batch);
+                 std::span<float> log_probs, std::span<float> values, std::span<const std::uint8_t> hints) {
+  const std::span<const float> out = forward(observations, batch, hints);
   float lp[kNumActions];
   for (int i = 0; i < batch; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -44,8 +71,9 @@ void Policy::act(std::span<const std::uint8_t> observations, int batch, nn::Rng&
   }
 }
 
-void Policy::act_greedy(std::span<const std::uint8_t> observations, int batch, std::span<int> actions) {
-  const std::span<const float> out = forward(observations, batch);
+void Policy::act_greedy(std::span<const std::uint8_t> observations, int batch, std::span<int> actions,
+                        std::span<const std::uint8_t> hints) {
+  const std::span<const float> out = forward(observations, batch, hints);
   for (int i = 0; i < batch; ++i) {
     const auto k = static_cast<std::size_t>(i);
     actions[k] = nn::argmax(out.subspan(k * kNetOutputs, kNumActions));
@@ -53,7 +81,7 @@ void Policy::act_greedy(std::span<const std::uint8_t> observations, int batch, s
 }
 
 void Policy::values(std::span<const std::uint8_t> observations, int batch, std::span<float> values) {
-  const std::span<const float> out = forward(observations, batch);
+  const std::span<const float> out = network_forward(observations, batch);  // the prior moves no value
   for (int i = 0; i < batch; ++i)
     values[static_cast<std::size_t>(i)] = out[static_cast<std::size_t>(i) * kNetOutputs + kNumActions];
 }

@@ -18,6 +18,7 @@ struct RolloutChunk {
   int observation_size = 0;                // bytes per observation
   std::vector<std::uint8_t> observations;  // [T * N * observation_size], time-major
   std::vector<std::uint8_t> actions;       // [T * N], 0..7
+  std::vector<std::uint8_t> hints;         // [T * N] the action prior's move (0..7 or kNoHint); empty without one
   std::vector<float> log_probs;            // [T * N] log pi_old(a | s)
   std::vector<float> values;               // [T * N] V_old(s)
   std::vector<float> rewards;              // [T * N] the env's reward (unscaled)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 namespace surveyor::rl {
 
@@ -32,12 +33,18 @@ void RolloutWorker::collect(int num_steps, std::uint64_t policy_version, Rollout
   chunk.actor_id = actor_id_;
   chunk.sequence = sequence_++;
   chunk.policy_version = policy_version;
+  const bool hinted = policy_->uses_hints();
+  if (hinted && envs_.hints().empty())
+    throw std::invalid_argument("RolloutWorker: the policy takes hints, the envs have no hint planner");
+  chunk.hints.assign(hinted ? chunk.transitions() : 0, kNoHint);
   const auto per_step = static_cast<std::size_t>(n);
   for (int t = 0; t < num_steps; ++t) {
     const auto base = static_cast<std::size_t>(t) * per_step;
     const std::span<const std::uint8_t> obs = envs_.observations();
     std::memcpy(chunk.observations.data() + base * static_cast<std::size_t>(obs_size), obs.data(), obs.size());
-    policy_->act(obs, n, rng_, actions_, log_probs_, values_);
+    const std::span<const std::uint8_t> hints = hinted ? envs_.hints() : std::span<const std::uint8_t>{};
+    if (hinted) std::copy(hints.begin(), hints.end(), chunk.hints.begin() + static_cast<std::ptrdiff_t>(base));
+    policy_->act(obs, n, rng_, actions_, log_probs_, values_, hints);
     envs_.step(actions_, rewards_, dones_, chunk.episodes);
     for (std::size_t i = 0; i < per_step; ++i) {
       chunk.actions[base + i] = static_cast<std::uint8_t>(actions_[i]);

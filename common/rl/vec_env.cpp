@@ -28,7 +28,15 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
   returns_.assign(n, 0.0F);
   episodes_.resize(n);
   observations_.assign(n * static_cast<std::size_t>(observation_size()), 0);
-  scratch_.assign(config.observation.scratch_bytes(), 0);
+  if (config.threads < 1) throw std::invalid_argument(fmt::format("VecEnv: threads = {} must be >= 1", config.threads));
+  pool_ = std::make_unique<nn::ThreadPool>(config.threads);
+  scratch_.assign(static_cast<std::size_t>(config.threads),
+                  std::vector<std::uint8_t>(config.observation.scratch_bytes()));
+  results_.resize(n);
+  if (config.hint_planner) {
+    for (std::size_t i = 0; i < n; ++i) hinters_.push_back(config.hint_planner());
+    hints_.assign(n, kNoHint);
+  }
   if (config.random_start) {
     free_cells_.resize(maps.size());
     for (std::size_t m = 0; m < maps.size(); ++m) {
@@ -71,12 +79,14 @@ void VecEnv::restore(const VecEnvSnapshot& snapshot) {
     }
     start_episode(static_cast<int>(i), static_cast<std::size_t>(e.map_index), e.start_cell);
     sim::MappingEnv& env = *envs_[i];
+    hint(static_cast<int>(i));
     for (std::size_t t = 0; t < e.actions.size(); ++t) {
       if (e.actions[t] >= 8)
         throw std::invalid_argument(fmt::format("VecEnv::restore: env {} action {} is {}", i, t, e.actions[t]));
       if (env.done())
         throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode ended before action {}", i, t));
       returns_[i] += env.step(e.actions[t]).reward;
+      if (!env.done()) hint(static_cast<int>(i));
     }
     if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));
     episodes_[i].actions = e.actions;
@@ -105,6 +115,7 @@ void VecEnv::begin_episode(int i) {
     return;
   }
   encode(i);
+  hint(i);
 }
 
 const std::vector<std::uint8_t>& VecEnv::teacher_moves(std::size_t map_index) {
@@ -122,15 +133,19 @@ void VecEnv::begin_endgame_episode(int i) {
   const std::vector<std::uint8_t>& moves = teacher_moves(m);
   const int start = map.start.y * map.width + map.start.x;
   // Replays the first `count` teacher moves, stopping at the level; false if a move ended the episode.
+  // The hint planner follows the teacher's states as restore() replays them.
   auto replay = [&](std::size_t count) {
     start_episode(i, m, start);
     sim::MappingEnv& env = *envs_[k];
+    if (env.done()) return true;
+    hint(i);
     for (std::size_t t = 0; t < count && env.exposure() < level; ++t) {
       if (moves[t] >= 8)
         throw std::invalid_argument(fmt::format("VecEnv: the endgame teacher's move {} is {}", t, moves[t]));
       (void)env.step(moves[t]);
       episodes_[k].actions.push_back(moves[t]);
       if (env.done()) return false;
+      hint(i);
     }
     return true;
   };
@@ -150,15 +165,25 @@ void VecEnv::start_episode(int i, std::size_t map_index, int start_cell) {
   const Map& map = (*maps_)[map_index];
   const auto k = static_cast<std::size_t>(i);
   envs_[k]->reset(map, Cell{start_cell % map.width, start_cell / map.width});
+  if (!hinters_.empty()) hinters_[k]->reset();
   returns_[k] = 0.0F;
   episodes_[k] = EnvSnapshot{static_cast<int>(map_index), start_cell, {}};
 }
 
-void VecEnv::encode(int i) {
+void VecEnv::encode(int i, int worker) {
   const auto size = static_cast<std::size_t>(observation_size());
   const sim::MappingEnv& env = *envs_[static_cast<std::size_t>(i)];
   sim::encode_observation(env.knowledge(), env.agent(), config_.observation,
-                          std::span(observations_).subspan(static_cast<std::size_t>(i) * size, size), scratch_);
+                          std::span(observations_).subspan(static_cast<std::size_t>(i) * size, size),
+                          scratch_[static_cast<std::size_t>(worker)]);
+}
+
+void VecEnv::hint(int i) {
+  if (hinters_.empty()) return;
+  const auto k = static_cast<std::size_t>(i);
+  const sim::MappingEnv& env = *envs_[k];
+  const std::optional<int> a = hinters_[k]->act({env.knowledge(), env.agent(), env.rays()});
+  hints_[k] = a ? static_cast<std::uint8_t>(*a) : kNoHint;
 }
 
 void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::span<float> dones,
@@ -167,19 +192,28 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
   if (actions.size() != n || rewards.size() != n || dones.size() != n) {
     throw std::invalid_argument(fmt::format("VecEnv::step: spans must hold num_envs = {} entries", n));
   }
+  // Each env's step, image and hint depend on that env alone, so they run in parallel; episode ends draw
+  // from the shared map / start stream and run after, in env order, so the result is the same for any
+  // thread count.
+  pool_->parallel_for(static_cast<int>(n), [&](int task, int worker) {
+    const auto i = static_cast<std::size_t>(task);
+    results_[i] = envs_[i]->step(actions[i]);
+    if (!results_[i].done) {
+      encode(task, worker);
+      hint(task);
+    }
+  });
   for (std::size_t i = 0; i < n; ++i) {
-    sim::MappingEnv& env = *envs_[i];
-    const sim::StepResult r = env.step(actions[i]);
+    const sim::StepResult& r = results_[i];
     episodes_[i].actions.push_back(static_cast<std::uint8_t>(actions[i]));
     rewards[i] = r.reward;
     dones[i] = r.done ? 1.0F : 0.0F;
     returns_[i] += r.reward;
     if (r.done) {
+      const sim::MappingEnv& env = *envs_[i];
       if (!episodes_[i].endgame)
         finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(env.exposure()), r.success});
       begin_episode(static_cast<int>(i));
-    } else {
-      encode(static_cast<int>(i));
     }
   }
 }

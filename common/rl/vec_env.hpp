@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "common/grid/map.hpp"
+#include "common/nn/thread_pool.hpp"
+#include "common/planning/planner.hpp"
 #include "common/sim/mapping_env.hpp"
 #include "common/sim/observation.hpp"
 
@@ -31,6 +33,13 @@ struct EndgameStarts {
   std::function<std::vector<std::uint8_t>(const Map&)> teacher;
 };
 
+inline constexpr std::uint8_t kNoHint = 255;  // no hint: the planner has no move (rl::Policy adds no prior)
+
+// Makes the planner whose move is each observation's hint (rl::Policy's action prior): one per env, reset
+// at every episode start and asked at every state of the episode, in order, so a planner with memory (the
+// frontier planner's tie-break to its previous goal) sees what it would see driving the episode itself.
+using HintPlannerFactory = std::function<std::unique_ptr<planning::Planner>()>;
+
 struct VecEnvConfig {
   sim::EnvConfig env;                  // task: sensor, reward, target, step limit
   sim::ObservationConfig observation;  // state image
@@ -38,6 +47,8 @@ struct VecEnvConfig {
   std::uint64_t seed = 1;              // map and start choice
   bool random_start = true;            // start each episode on a random free cell instead of map.start
   EndgameStarts endgame;               // off by default
+  HintPlannerFactory hint_planner;     // empty = no hints
+  int threads = 1;                     // threads stepping the envs (results do not depend on it)
 };
 
 // What happened in one finished episode.
@@ -70,6 +81,9 @@ class VecEnv {
   [[nodiscard]] int observation_size() const { return config_.observation.bytes(); }
   // [num_envs * observation_size] current observations, env-major.
   [[nodiscard]] std::span<const std::uint8_t> observations() const { return observations_; }
+  // [num_envs] the hint planner's move (0..7, or kNoHint when it has none) for each current observation;
+  // empty without a hint planner.
+  [[nodiscard]] std::span<const std::uint8_t> hints() const { return hints_; }
   [[nodiscard]] const sim::MappingEnv& env(int i) const { return *envs_[static_cast<std::size_t>(i)]; }
 
   // Steps every env with its action; writes rewards and done flags ([num_envs] each). Finished envs are
@@ -94,7 +108,8 @@ class VecEnv {
   const std::vector<std::uint8_t>& teacher_moves(std::size_t map_index);
   double next_unit();
   void start_episode(int i, std::size_t map_index, int start_cell);
-  void encode(int i);
+  void encode(int i, int worker = 0);
+  void hint(int i);
   std::uint64_t next_random();
 
   VecEnvConfig config_;
@@ -103,7 +118,11 @@ class VecEnv {
   std::vector<float> returns_;
   std::vector<EnvSnapshot> episodes_;  // per env: map, start and actions of the running episode
   std::vector<std::uint8_t> observations_;
-  std::vector<std::uint8_t> scratch_;
+  std::vector<std::vector<std::uint8_t>> scratch_;  // per stepping thread
+  std::vector<std::unique_ptr<planning::Planner>> hinters_;
+  std::vector<std::uint8_t> hints_;
+  std::unique_ptr<nn::ThreadPool> pool_;
+  std::vector<sim::StepResult> results_;
   std::vector<std::vector<int>> free_cells_;                             // per map, for random starts
   std::vector<std::optional<std::vector<std::uint8_t>>> teacher_moves_;  // per map, end-game starts' cache
   std::uint64_t rng_state_;

@@ -52,12 +52,13 @@ struct TrajectoryChunk {
   ObservationEncoding obs_encoding = ObservationEncoding::kRawU8;
   std::vector<std::uint8_t> observations;  // T*N*C*H*W cells, encoded (common/wire/observation_codec.hpp)
   std::vector<std::uint8_t> actions;       // [T*N], each < kNumActions
-  std::vector<float> log_probs;            // [T*N]
-  std::vector<float> values;               // [T*N]
-  std::vector<float> rewards;              // [T*N]
-  std::vector<std::uint8_t> dones;         // [T*N], 1 where the episode ended after the step
-  std::vector<float> bootstrap_values;     // [N], V of the state after the last step
-  std::vector<EpisodeStat> episodes;       // episodes that ended inside the chunk
+  std::vector<std::uint8_t> hints;      // [T*N] the action prior's move (< kNumActions or kNoHint); empty without one
+  std::vector<float> log_probs;         // [T*N]
+  std::vector<float> values;            // [T*N]
+  std::vector<float> rewards;           // [T*N]
+  std::vector<std::uint8_t> dones;      // [T*N], 1 where the episode ended after the step
+  std::vector<float> bootstrap_values;  // [N], V of the state after the last step
+  std::vector<EpisodeStat> episodes;    // episodes that ended inside the chunk
   friend bool operator==(const TrajectoryChunk&, const TrajectoryChunk&) = default;
 
   [[nodiscard]] std::size_t transitions() const { return std::size_t{num_steps} * num_envs; }
@@ -66,6 +67,8 @@ struct TrajectoryChunk {
 
 // The agent's 8-neighbour moves (common/grid/moves.hpp); an action index must be below this.
 inline constexpr std::uint8_t kNumActions = 8;
+// A hint that adds no prior (rl::kNoHint): the planner had no move.
+inline constexpr std::uint8_t kNoHint = 255;
 
 struct LearnerStatus {
   std::string run;

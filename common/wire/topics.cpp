@@ -125,6 +125,7 @@ dds_return_t TrajectoryTopic::encode(const Message& m, SampleVisitor visit, void
                                                            "TrajectoryChunk.obs_encoding");
   borrow(s.observations, m.observations, "TrajectoryChunk.observations");
   borrow(s.actions, m.actions, "TrajectoryChunk.actions");
+  borrow(s.hints, m.hints, "TrajectoryChunk.hints");
   borrow(s.log_probs, m.log_probs, "TrajectoryChunk.log_probs");
   borrow(s.values, m.values, "TrajectoryChunk.values");
   borrow(s.rewards, m.rewards, "TrajectoryChunk.rewards");
@@ -147,6 +148,7 @@ void TrajectoryTopic::decode(const void* sample, Message& out) {
   out.obs_encoding = from_c_enum<ObservationEncoding>(s.obs_encoding);  // validate_chunk checks the range
   copy_out(s.observations, out.observations);
   copy_out(s.actions, out.actions);
+  copy_out(s.hints, out.hints);
   copy_out(s.log_probs, out.log_probs);
   copy_out(s.values, out.values);
   copy_out(s.rewards, out.rewards);

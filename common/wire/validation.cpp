@@ -47,7 +47,7 @@ Validation check_expected_dim(std::uint32_t actual, std::uint32_t expected, cons
 }
 
 std::size_t payload_bytes(const TrajectoryChunk& c) {
-  return c.observations.size() + c.actions.size() + c.dones.size() +
+  return c.observations.size() + c.actions.size() + c.hints.size() + c.dones.size() +
          sizeof(float) * (c.log_probs.size() + c.values.size() + c.rewards.size() + c.bootstrap_values.size()) +
          sizeof(EpisodeStat) * c.episodes.size();
 }
@@ -105,6 +105,7 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   if (auto e = check_length(c.observations.size(), encoded_size(c.obs_encoding, c.observation_cells()), "observations"))
     return e;
   if (auto e = check_length(c.actions.size(), n, "actions")) return e;
+  if (auto e = check_length(c.hints.size(), limits.hints ? n : 0, "hints")) return e;
   if (auto e = check_length(c.log_probs.size(), n, "log_probs")) return e;
   if (auto e = check_length(c.values.size(), n, "values")) return e;
   if (auto e = check_length(c.rewards.size(), n, "rewards")) return e;
@@ -113,6 +114,9 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   for (std::size_t i = 0; i < n; ++i) {
     if (c.actions[i] >= kNumActions) {
       return error(RejectReason::kBadAction, "actions[" + std::to_string(i) + "] is " + std::to_string(c.actions[i]));
+    }
+    if (!c.hints.empty() && c.hints[i] >= kNumActions && c.hints[i] != kNoHint) {
+      return error(RejectReason::kBadAction, "hints[" + std::to_string(i) + "] is " + std::to_string(c.hints[i]));
     }
     if (c.dones[i] > 1) {
       return error(RejectReason::kBadValue, "dones[" + std::to_string(i) + "] is " + std::to_string(c.dones[i]));

@@ -48,6 +48,7 @@ struct ChunkLimits {
   std::uint32_t obs_channels = 0;
   std::uint32_t obs_height = 0;
   std::uint32_t obs_width = 0;
+  bool hints = false;  // the run's policy has an action prior: every chunk carries [T*N] hints, else none
 };
 
 inline constexpr std::size_t kMaxIdLength = 256;

@@ -156,5 +156,27 @@ TEST(RunConfig, FileAndOverridesRoundTripAndBadValuesNameTheField) {
   }
 }
 
+// With the frontier action prior the actors' hints travel with the chunk, and the learner's limits expect them.
+TEST(WireConversion, TheActionPriorsHintsSurviveTheWire) {
+  RunConfig config = testing::tiny_run_config(4);
+  config.ppo.frontier_prior = 5.0F;
+  const std::vector<Map> maps{testing::empty_room(18, 12)};
+  auto policy = make_policy(config.ppo, 1);
+  rl::RolloutWorker worker("actor-1", vec_env_config(config.ppo, 2, 9), maps, *policy, 9);
+  rl::RolloutChunk chunk;
+  worker.collect(config.ppo.num_steps, 1, chunk);
+  ASSERT_EQ(chunk.hints.size(), chunk.transitions());
+  wire::TrajectoryChunk w;
+  to_wire(chunk, config.ppo.obs_output, w);
+  EXPECT_FALSE(wire::validate_chunk(w, chunk_limits(config.ppo)).has_value());
+  rl::RolloutChunk back;
+  from_wire(w, back);
+  EXPECT_EQ(back.hints, chunk.hints);
+  // A learner of a run without the prior refuses them (and a hinted learner refuses chunks without them).
+  EXPECT_TRUE(wire::validate_chunk(w, chunk_limits(testing::tiny_run_config(4).ppo)).has_value());
+  w.hints.clear();
+  EXPECT_TRUE(wire::validate_chunk(w, chunk_limits(config.ppo)).has_value());
+}
+
 }  // namespace
 }  // namespace surveyor::learner

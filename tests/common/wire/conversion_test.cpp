@@ -34,7 +34,10 @@ typename Binding::Message through_c_struct(const typename Binding::Message& mess
 TEST(Conversion, EveryMessageSurvivesEncodeThenDecode) {
   const auto w = testing::sample_weights();
   EXPECT_EQ(through_c_struct<WeightsTopic>(w), w);
-  const auto c = testing::sample_chunk("actor-7", 3);
+  auto c = testing::sample_chunk("actor-7", 3);
+  EXPECT_EQ(through_c_struct<TrajectoryTopic>(c), c);
+  c.hints.assign(c.transitions(), kNoHint);  // a run with an action prior
+  c.hints[1] = 4;
   EXPECT_EQ(through_c_struct<TrajectoryTopic>(c), c);
   const auto ls = testing::sample_learner_status("run");
   EXPECT_EQ(through_c_struct<LearnerStatusTopic>(ls), ls);

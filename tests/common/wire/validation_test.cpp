@@ -65,6 +65,25 @@ TEST(ValidateChunk, RejectsActionsOfEightOrMore) {
   expect_reason(chunk_with([](auto& c) { c.actions[0] = 255; }), RejectReason::kBadAction);
 }
 
+// A run with an action prior expects [T*N] hints, each a move or kNoHint; a run without one, none.
+TEST(ValidateChunk, HintsMatchTheRunsPrior) {
+  const ChunkLimits hinted{.hints = true};
+  auto with_hints = [](TrajectoryChunk& c) {
+    c.hints.assign(c.transitions(), 3);
+    c.hints[0] = kNoHint;
+  };
+  EXPECT_FALSE(chunk_with(with_hints, hinted).has_value());
+  expect_reason(chunk_with(with_hints), RejectReason::kWrongLength, "hints");
+  expect_reason(chunk_with([](auto&) {}, hinted), RejectReason::kWrongLength, "hints");
+  expect_reason(chunk_with(
+                    [&](TrajectoryChunk& c) {
+                      with_hints(c);
+                      c.hints[2] = 8;
+                    },
+                    hinted),
+                RejectReason::kBadAction, "hints[2] is 8");
+}
+
 TEST(ValidateChunk, RejectsOutOfRangeValues) {
   expect_reason(chunk_with([](auto& c) { c.dones[0] = 2; }), RejectReason::kBadValue, "dones[0]");
   expect_reason(chunk_with([](auto& c) { c.log_probs[0] = 0.5F; }), RejectReason::kBadValue, "log_probs[0]");
