@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -63,14 +64,20 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
                options.maps_label, config.num_envs, config.num_steps, config.num_updates(),
                ppo_config_table(config).describe());
 
-  auto save = [&](const std::filesystem::path& path) {
-    counters.sampling_rng = worker.rng().state();
-    counters.shuffle_rng = learner.rng().state();
-    counters.envs = worker.envs().snapshot();
-    counters.chunk_sequence = worker.sequence();
-    save_policy_checkpoint(path, *policy, &learner.optimizer(),
-                           PolicyCheckpoint{config, counters, options.maps_label, {}});
+  // The counters with the rollout worker's state now (before a collect, or after an update).
+  auto current = [&] {
+    TrainingCounters c = counters;
+    c.sampling_rng = worker.rng().state();
+    c.envs = worker.envs().snapshot();
+    c.chunk_sequence = worker.sequence();
+    c.env_steps = worker.env_steps();
+    return c;
   };
+  auto save = [&](const std::filesystem::path& path, TrainingCounters c) {
+    c.shuffle_rng = learner.rng().state();
+    save_policy_checkpoint(path, *policy, &learner.optimizer(), PolicyCheckpoint{config, c, options.maps_label, {}});
+  };
+  auto stop_requested = [&] { return options.stop && options.stop(); };
 
   LocalTrainResult result;
   rl::RolloutChunk chunk;
@@ -85,10 +92,21 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     if (entry.path().filename().string().starts_with("update_")) kept.push_back(entry.path());
   }
   std::sort(kept.begin(), kept.end());
+  std::optional<TrainingCounters> before_abandoned;  // the state to save when an update was abandoned
   while (counters.updates < total_updates) {
     if (options.stop_after_updates >= 0 && counters.updates - start_updates >= options.stop_after_updates) break;
+    if (stop_requested()) {
+      result.stopped = true;
+      break;
+    }
+    TrainingCounters before = current();
     worker.collect(config.num_steps, counters.policy_version, chunk);
-    const UpdateMetrics m = learner.update(std::span(&chunk, 1), counters.updates + 1, total_updates);
+    const UpdateMetrics m = learner.update(std::span(&chunk, 1), counters.updates + 1, total_updates, stop_requested);
+    if (m.abandoned) {
+      result.stopped = true;
+      before_abandoned = std::move(before);
+      break;
+    }
     ++counters.updates;
     ++counters.policy_version;
     counters.env_steps = worker.env_steps();
@@ -113,7 +131,7 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     }
     if (config.checkpoint_every > 0 && counters.updates % config.checkpoint_every == 0) {
       const auto path = options.run_dir / "checkpoints" / fmt::format("update_{:07d}.safetensors", counters.updates);
-      save(path);
+      save(path, current());
       kept.push_back(path);
       while (static_cast<int>(kept.size()) > config.keep_checkpoints) {
         std::filesystem::remove(kept.front());
@@ -122,12 +140,12 @@ LocalTrainResult train_local(const LocalTrainOptions& options) {
     }
   }
   result.final_checkpoint = options.run_dir / "checkpoints" / "latest.safetensors";
-  save(result.final_checkpoint);
+  save(result.final_checkpoint, before_abandoned ? *before_abandoned : current());
   result.updates = counters.updates;
   result.env_steps = counters.env_steps;
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("saved {} after {} updates, {} env steps, {:.0f}s", result.final_checkpoint.string(), result.updates,
-               result.env_steps, result.wall_seconds);
+  spdlog::info("{}saved {} after {} updates, {} env steps, {:.0f}s", result.stopped ? "stopped: " : "",
+               result.final_checkpoint.string(), result.updates, result.env_steps, result.wall_seconds);
   return result;
 }
 

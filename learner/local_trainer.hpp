@@ -4,6 +4,7 @@
 // metrics and checkpoints as the distributed learner writes them.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct LocalTrainOptions {
   std::filesystem::path init_from;       // a fresh run starting from this policy's weights (warm_start_policy)
                                          // instead of the imitation warm start
   std::int64_t stop_after_updates = -1;  // stop early (tests, time-boxed runs); -1 = run the budget
+  // Asked before every update and every minibatch (`surveyor train` passes the SIGINT / SIGTERM flag): once
+  // true, the run stops within a minibatch, abandons an update it is in (PpoLearner::update) and saves
+  // latest.safetensors as of the last whole update, with the rollout that update would have used not yet
+  // collected, so `--resume` continues exactly as if the run had not stopped.
+  std::function<bool()> stop;
 };
 
 struct LocalTrainResult {
@@ -28,6 +34,7 @@ struct LocalTrainResult {
   std::int64_t env_steps = 0;
   std::filesystem::path final_checkpoint;
   double wall_seconds = 0.0;
+  bool stopped = false;  // `stop` ended the run before its budget
 };
 
 LocalTrainResult train_local(const LocalTrainOptions& options);

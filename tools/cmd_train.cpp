@@ -12,6 +12,7 @@
 #include "common/maps/map_set.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/local_trainer.hpp"
+#include "learner/stop_signal.hpp"
 #include "tools/commands.hpp"
 
 namespace surveyor::tools {
@@ -60,7 +61,16 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   options.resume_from = o.resume;
   options.init_from = o.init_from;
   options.stop_after_updates = o.stop_after_updates;
-  learner::train_local(options);
+  // Ctrl-C / SIGTERM: stop within a minibatch and save what the last whole update left.
+  learner::install_stop_handlers();
+  options.stop = [] { return learner::stop_flag().load(); };
+  const learner::LocalTrainResult result = learner::train_local(options);
+  if (result.stopped) {
+    fmt::print(
+        stderr,
+        "[train] stopped by a signal after {} updates; continue with: surveyor train --local --maps {} --resume {}\n",
+        result.updates, o.maps, result.final_checkpoint.string());
+  }
   return 0;
 }
 

@@ -17,8 +17,9 @@ obs_global_window: 128       # channel 1: 128 x 128 crop, mean-pooled 2x
 obs_global_pooling: mean
 num_envs: 16
 num_steps: 128
-total_env_steps: 4000000
+total_env_steps: 2000000
 learning_rate: 0.00025
-ent_coef: 0.01
+ent_coef: 0.0                  # the prior explores (4.5% off-planner moves); a bonus of 0.01 drove the policy off it
+                               # (entropy 0.27 -> 0.6, training success 87% -> 70% in 660k steps)
 threads: 2
 checkpoint_every: 10

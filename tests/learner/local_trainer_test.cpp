@@ -131,6 +131,43 @@ TEST(LocalTrainer, ResumeEqualsUninterruptedTraining) {
   expect_same(final_state(whole.final_checkpoint), final_state(rest.final_checkpoint));
 }
 
+// A stop request in the middle of an update (Ctrl-C) abandons it and saves the state of the last whole update,
+// before the abandoned update's rollout was collected: resuming from it ends exactly as an uninterrupted run.
+// A stop before the first update saves the untouched start.
+TEST(LocalTrainer, StoppedMidUpdateThenResumedEqualsUninterruptedTraining) {
+  testing::TempDir dir;
+  const LocalTrainResult whole = train_local(options_for(dir.file("whole")));
+
+  LocalTrainOptions first = options_for(dir.file("split"));
+  int asked = 0;
+  // Asked once before each update and before each of its 2 x 2 minibatches: update 1 is calls 1-5, update 2
+  // starts at call 6, and call 8 is inside it (its second minibatch).
+  first.stop = [&] { return ++asked == 8; };
+  const LocalTrainResult part = train_local(first);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_EQ(part.updates, 1);
+  EXPECT_EQ(asked, 8);
+  const Final mid = final_state(part.final_checkpoint);
+  EXPECT_EQ(mid.counters.updates, 1);
+  EXPECT_EQ(mid.counters.env_steps, 3 * 16);  // the abandoned update's rollout is not counted: it is re-collected
+
+  LocalTrainOptions second = options_for(dir.file("split"));
+  const auto resume_from = dir.file("stopped.safetensors");
+  std::filesystem::copy_file(part.final_checkpoint, resume_from);
+  second.resume_from = resume_from;
+  const LocalTrainResult rest = train_local(second);
+  EXPECT_FALSE(rest.stopped);
+  EXPECT_EQ(rest.updates, 6);
+  expect_same(final_state(whole.final_checkpoint), final_state(rest.final_checkpoint));
+
+  LocalTrainOptions at_once = options_for(dir.file("at_once"));
+  at_once.stop = [] { return true; };
+  const LocalTrainResult none = train_local(at_once);
+  EXPECT_TRUE(none.stopped);
+  EXPECT_EQ(none.updates, 0);
+  EXPECT_EQ(final_state(none.final_checkpoint).counters.env_steps, 0);
+}
+
 // A policy warm-started from a one-channel one computes the same outputs on the two-channel image (the new
 // channel's first-layer weights are zero), whatever that channel holds; other shape changes are refused.
 TEST(LocalTrainer, WarmStartOntoAGlobalChannelKeepsTheOutputs) {

@@ -136,6 +136,54 @@ TEST(Launch, RestartsAKilledActorAndLeavesNoOrphansOnSigterm) {
   EXPECT_FALSE(learner::latest_checkpoint(r.dir.file("run") / "checkpoints").empty());
 }
 
+// `surveyor train --local` on SIGTERM: stops within a minibatch, saves latest.safetensors, says how to resume and
+// exits 0; the resume continues from the saved update. (With the frontier action prior, so the CLI path of
+// the prior runs too.)
+TEST(TrainLocal, SigtermSavesTheRunAndTheResumeContinuesIt) {
+  testing::TempDir dir;
+  const std::filesystem::path maps = testing::write_test_maps(dir);
+  const std::filesystem::path run = dir.file("run");
+  const std::vector<std::string> small{"--obs_window=64", "--obs_output=64", "--num_envs=2",      "--num_steps=16",
+                                       "--threads=1",     "--max_steps=40",  "--frontier_prior=5"};
+  std::vector<std::string> argv{testing::bin("surveyor"),
+                                "train",
+                                "--local",
+                                "--maps",
+                                maps.string(),
+                                "--run-dir",
+                                run.string(),
+                                "--total_env_steps=100000000",
+                                "--log_every_seconds=0"};
+  argv.insert(argv.end(), small.begin(), small.end());
+  auto train = std::make_unique<ChildProcess>(argv, dir.file("train.log"));
+  ASSERT_TRUE(wait_for_file_text(dir.file("train.log"), "update 3/", 60s)) << train->log();
+  train->kill(SIGTERM);
+  const auto st = train->wait_for_exit(30s);
+  ASSERT_TRUE(st.has_value()) << train->log();
+  EXPECT_EQ(exit_code(*st), 0) << train->log();
+  EXPECT_NE(train->log().find("stopped by a signal"), std::string::npos) << train->log();
+  const std::filesystem::path latest = run / "checkpoints" / "latest.safetensors";
+  const learner::LoadedPolicy saved = learner::load_policy_checkpoint(latest, 1);
+  EXPECT_GE(saved.info.counters.updates, 3);
+  EXPECT_EQ(saved.info.config.frontier_prior, 5.0F);
+
+  std::vector<std::string> resume{testing::bin("surveyor"),
+                                  "train",
+                                  "--local",
+                                  "--maps",
+                                  maps.string(),
+                                  "--run-dir",
+                                  run.string(),
+                                  "--resume",
+                                  latest.string(),
+                                  "--total_env_steps=" + std::to_string((saved.info.counters.updates + 2) * 32)};
+  auto more = std::make_unique<ChildProcess>(resume, dir.file("resume.log"));
+  const auto rst = more->wait_for_exit(60s);
+  ASSERT_TRUE(rst.has_value()) << more->log();
+  EXPECT_EQ(exit_code(*rst), 0) << more->log();
+  EXPECT_EQ(learner::load_policy_checkpoint(latest, 1).info.counters.updates, saved.info.counters.updates + 2);
+}
+
 TEST(Launch, ChildrenDieWithASigkilledLauncher) {
   LaunchRun r(100000);
   auto launch = r.launch(1);
