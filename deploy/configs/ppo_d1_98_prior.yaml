@@ -1,6 +1,8 @@
 # PPO on d1 training maps (seed 1, 2000 maps) at 98% exposure, as a residual on the frontier planner: the
 # frontier planner's move gets `frontier_prior` added to its logit in every state (rl::Policy, action prior),
 # so the untrained policy is the planner (greedy) and PPO learns where deviating from it pays.
+# Tried 2026-12-17: two runs (ent_coef 0.01 and 0) drifted off the prior within 0.7M steps (docs/RESULTS.md,
+# "A residual on the frontier planner"); kept as the starting point of the next try (a KL penalty to the prior).
 # Observation: the 64 x 64 full-resolution crop plus the 128 x 128 crop mean-pooled to 64 x 64.
 # surveyor maps generate --kind d1 --count 2000 --seed 1 --out out/d1_train.mapset
 # surveyor train --local --maps out/d1_train.mapset --config deploy/configs/ppo_d1_98_prior.yaml --run-dir out/runs/ppo_d1_98_prior
