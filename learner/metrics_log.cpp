@@ -69,7 +69,8 @@ void MetricsLog::write(std::int64_t update, std::int64_t env_steps, const Update
                    {"charts/final_exposure", num(w.mean_final_exposure())},
                    {"charts/episodes", w.total()},
                    {"losses/explained_variance", num(m.explained_variance)},
-                   {"losses/grad_norm", m.grad_norm}};
+                   {"losses/grad_norm", m.grad_norm},
+                   {"losses/prior_kl", m.prior_kl}};
   for (const auto& [name, value] : m.loss.named()) j[name] = value;
   out_ << j.dump() << '\n';
   out_.flush();  // a crash loses at most the record being written

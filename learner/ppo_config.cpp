@@ -49,6 +49,7 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("endgame_max_exposure", &c.endgame_max_exposure, "highest exposure of an end-game start (< target_exposure)");
   t.add("frontier_prior", &c.frontier_prior,
         "action prior: added to the logit of the frontier planner's move (0 = off, the paper's policy)");
+  t.add("prior_kl_coef", &c.prior_kl_coef, "loss weight of KL(policy || frontier prior) (needs frontier_prior > 0)");
   t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
@@ -109,6 +110,10 @@ void validate(const PpoConfig& c) {
   }
   if (!(c.frontier_prior >= 0.0F && c.frontier_prior <= 50.0F))
     bad("frontier_prior", c.frontier_prior, "is outside [0, 50]");
+  if (!(c.prior_kl_coef >= 0.0F && c.prior_kl_coef <= 100.0F))
+    bad("prior_kl_coef", c.prior_kl_coef, "is outside [0, 100]");
+  if (c.prior_kl_coef > 0.0F && c.frontier_prior == 0.0F)
+    bad("prior_kl_coef", c.prior_kl_coef, "needs frontier_prior > 0 (there is no prior to stay near)");
   if (c.env_threads < 1 || c.env_threads > 64) bad("env_threads", c.env_threads, "is outside 1..64");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");

@@ -35,6 +35,8 @@ struct PpoConfig {
   // Action prior (rl::Policy): this weight is added to the logit of the frontier planner's move in every
   // state, so the network learns a residual on the baseline planner. 0 = off (the paper's policy).
   float frontier_prior = 0.0F;
+  float prior_kl_coef = 0.0F;  // loss += this * KL(pi || prior): keeps the residual small unless it pays
+
   int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.
   int num_envs = 16;                         // environments stepped together (per actor in distributed mode)

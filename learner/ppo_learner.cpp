@@ -167,6 +167,9 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
       const nn::PpoLossMetrics m =
           nn::ppo_loss(*head, nn::PpoMinibatch{mb_actions_, mb_log_probs_, mb_advantages_, mb_returns_, mb_values_},
                        loss_config, grad_);
+      if (config_.prior_kl_coef > 0.0F) {
+        metrics.prior_kl += policy_->add_prior_kl(head->values(), mb_hints_, config_.prior_kl_coef, grad_.values());
+      }
       params.zero_grads();
       policy_->model().backward(grad_);
       grad_norm_sum += nn::clip_grad_norm(params.grads(), config_.max_grad_norm, pool);
@@ -191,6 +194,7 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
   metrics.loss.approx_kl /= k;
   metrics.loss.clipfrac /= k;
   metrics.grad_norm = grad_norm_sum / k;
+  metrics.prior_kl /= k;
   return metrics;
 }
 

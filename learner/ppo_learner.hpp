@@ -23,6 +23,7 @@ struct UpdateMetrics {
   double explained_variance = 0.0;  // 1 - Var(R - V) / Var(R) over the batch
   double learning_rate = 0.0;
   double grad_norm = 0.0;  // mean pre-clip global norm
+  double prior_kl = 0.0;   // mean KL(pi || frontier prior) of the minibatches (prior_kl_coef > 0 only)
   int minibatches = 0;
   int epochs_run = 0;
   bool abandoned = false;  // `abandon` said stop: nothing of the update was kept (see PpoLearner::update)

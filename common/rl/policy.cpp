@@ -56,6 +56,38 @@ void Policy::add_prior(std::span<float> outputs, std::span<const std::uint8_t> h
   }
 }
 
+double Policy::add_prior_kl(std::span<const float> outputs, std::span<const std::uint8_t> hints, float coef,
+                            std::span<float> grad) const {
+  if (outputs.size() != hints.size() * kNetOutputs || grad.size() != outputs.size()) {
+    throw std::invalid_argument(fmt::format("Policy::add_prior_kl: {} outputs, {} gradients for {} hints",
+                                            outputs.size(), grad.size(), hints.size()));
+  }
+  if (hints.empty()) return 0.0;
+  // log prior: w - log(e^w + 7) at the hint, -log(e^w + 7) elsewhere.
+  const double log_norm = std::log(std::exp(static_cast<double>(hint_weight_)) + (kNumActions - 1));
+  const double inv_n = 1.0 / static_cast<double>(hints.size());
+  double total = 0.0;
+  float lp[kNumActions];
+  for (std::size_t i = 0; i < hints.size(); ++i) {
+    if (hints[i] == kNoHint) continue;
+    nn::log_softmax(outputs.subspan(i * kNetOutputs, kNumActions), lp);
+    double kl = 0.0;
+    double log_q[kNumActions];
+    for (int a = 0; a < kNumActions; ++a) {
+      log_q[a] = (a == hints[i] ? hint_weight_ : 0.0) - log_norm;
+      kl += std::exp(static_cast<double>(lp[a])) * (lp[a] - log_q[a]);
+    }
+    total += kl;
+    // d KL / d z_a = pi_a (log pi_a - log q_a - KL)
+    for (int a = 0; a < kNumActions; ++a) {
+      const double pi = std::exp(static_cast<double>(lp[a]));
+      grad[i * kNetOutputs + static_cast<std::size_t>(a)] +=
+          static_cast<float>(coef * inv_n * pi * (lp[a] - log_q[a] - kl));
+    }
+  }
+  return total * inv_n;
+}
+
 void Policy::act(std::span<const std::uint8_t> observations, int batch, nn::Rng& rng, std::span<int> actions,
                  std::span<float> log_probs, std::span<float> values, std::span<const std::uint8_t> hints) {
   const std::span<const float> out = forward(observations, batch, hints);

@@ -47,6 +47,12 @@ class Policy {
   // Adds the prior to network outputs [batch * 9] in place (the PPO update applies it to its minibatches).
   // Throws std::invalid_argument if the policy uses hints and `hints` is not [batch] of 0..7 / kNoHint.
   void add_prior(std::span<float> outputs, std::span<const std::uint8_t> hints) const;
+  // The mean over `hints` of KL(pi || prior), pi = softmax of the logits in `outputs` [batch * 9] (the prior
+  // already added) and prior = softmax(hint_weight at the hint), and adds coef * d(mean KL)/d(logits) to
+  // `grad` [batch * 9]. Observations without a hint (kNoHint) count 0. A penalty on it keeps the residual
+  // where the advantages consistently push it, instead of letting noise walk the rare moves' logits.
+  double add_prior_kl(std::span<const float> outputs, std::span<const std::uint8_t> hints, float coef,
+                      std::span<float> grad) const;
 
   // Samples one action per observation; writes actions, their log-probs and the values ([batch] each).
   void act(std::span<const std::uint8_t> observations, int batch, nn::Rng& rng, std::span<int> actions,

@@ -58,6 +58,39 @@ TEST(ActionPrior, AddsTheWeightAtTheHintedMoveOnly) {
       std::invalid_argument);
 }
 
+// KL(pi || prior) is 0 at the prior, and its gradient is the finite difference of the KL; a sample without a
+// hint adds nothing.
+TEST(ActionPrior, PriorKlAndItsGradient) {
+  auto policy = make_policy(prior_config(5.0F), 1);
+  std::vector<float> out(2 * rl::kNetOutputs, 0.0F);
+  const std::vector<std::uint8_t> hints{3, rl::kNoHint};
+  policy->add_prior(out, hints);  // network logits 0: pi is the prior
+  std::vector<float> grad(out.size(), 0.0F);
+  EXPECT_NEAR(policy->add_prior_kl(out, hints, 1.0F, grad), 0.0, 1e-6);
+  for (const float g : grad) EXPECT_NEAR(g, 0.0F, 1e-6F);
+
+  const std::vector<float> logits{0.3F, -1.2F, 0.7F, 5.4F, 0.0F, 2.1F, -0.5F, 1.0F, 9.0F,  // 9: the value, untouched
+                                  1.0F, 2.0F,  3.0F, 4.0F, 5.0F, 6.0F, 7.0F,  8.0F, 9.0F};
+  const std::vector<std::uint8_t> off_prior{1, rl::kNoHint};  // pi puts most mass on move 3, the prior on 1
+  auto kl = [&](const std::vector<float>& z) {
+    std::vector<float> unused(z.size(), 0.0F);
+    return policy->add_prior_kl(z, off_prior, 1.0F, unused);
+  };
+  std::fill(grad.begin(), grad.end(), 0.0F);
+  const double at = policy->add_prior_kl(logits, off_prior, 2.0F, grad);  // coef 2
+  EXPECT_GT(at, 1.0);
+  EXPECT_NEAR(at, kl(logits), 1e-9);
+  for (std::size_t j = 0; j < logits.size(); ++j) {
+    std::vector<float> up = logits, down = logits;
+    up[j] += 1e-3F;
+    down[j] -= 1e-3F;
+    const double numeric = 2.0 * (kl(up) - kl(down)) / 2e-3;  // coef 2
+    EXPECT_NEAR(grad[j], numeric, 1e-3) << "logit " << j;
+  }
+  EXPECT_EQ(grad[8], 0.0F);                                                // the value
+  for (std::size_t j = 9; j < grad.size(); ++j) EXPECT_EQ(grad[j], 0.0F);  // the unhinted sample
+}
+
 // Driving one env with its own hints from the map's start is the frontier planner's episode, move for move.
 TEST(ActionPrior, HintsAreTheFrontierPlannersMoves) {
   const std::vector<Map> maps = d1_maps(1);
@@ -176,6 +209,10 @@ TEST(ActionPrior, ConfigNamesTheBadField) {
   c.frontier_prior = 5.0F;
   c.env_threads = 0;
   EXPECT_NE(message(c).find("'env_threads' = 0"), std::string::npos) << message(c);
+  c.env_threads = 1;
+  c.prior_kl_coef = 1.0F;
+  c.frontier_prior = 0.0F;
+  EXPECT_NE(message(c).find("'prior_kl_coef' = 1 needs frontier_prior"), std::string::npos) << message(c);
 }
 
 }  // namespace
