@@ -1,7 +1,8 @@
 // surveyor tune-frontier: grid search of the cost-utility planner's form and lambda, crossed with the
-// global-tour settings (cluster size, min gain; 0 = no tour), the pocket bonus (bonus, radius; 0 = none) and
-// the end-game lambda (lambda, from exposure; < 0 = none), on one or more tuning map sets (never on
-// evaluation maps), ranked by success rate, then mean steps.
+// global-tour settings (cluster size, min gain; 0 = no tour), the pocket bonus (bonus, radius; 0 = none),
+// the end-game lambda (lambda, from exposure; < 0 = none), the lookahead (width, weight; 0 = none) and the
+// re-planning hysteresis (switch margin; 0 = none), on one or more tuning map sets (never on evaluation
+// maps), ranked by success rate, then mean steps.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -43,6 +44,7 @@ struct TuneOptions {
   std::vector<double> end_exposures{0.9};
   std::vector<int> lookahead_top_ks{4};
   std::vector<double> lookahead_weights{1.0};
+  std::vector<double> switch_margins{0.0};
   bool all_cells = true;
   bool commit = false;
   bool nearest = true;
@@ -105,12 +107,12 @@ int run_tune(const TuneOptions& o) {
     const Trial& t = trials.back();
     const auto& s = t.summary;
     fmt::print(
-        "{:<8} lambda {:>6.3f}  tour {:>3}/{:<3} pocket {:>4.2f}/{:<2} end {:>6.3f}@{:.2f} look {:>2}x{:<4.2f}  "
-        "success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure {:.2f}%  cpu {:.2f} ms/step\n",
+        "{:<8} lambda {:>6.3f}  tour {:>3}/{:<3} pocket {:>4.2f}/{:<2} end {:>6.3f}@{:.2f} look {:>2}x{:<4.2f} "
+        "switch {:.2f}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure {:.2f}%  cpu {:.2f} ms/step\n",
         t.form, t.config.lambda, t.config.tour_cluster_size, t.config.tour_min_gain, t.config.pocket_bonus,
         t.config.pocket_radius, t.config.end_lambda, t.config.end_exposure, t.config.lookahead_top_k,
-        t.config.lookahead_weight, 100 * s.success_rate, s.mean_steps, s.std_steps, 100 * s.mean_final_exposure,
-        t.cpu_ms_per_step);
+        t.config.lookahead_weight, t.config.switch_margin, 100 * s.success_rate, s.mean_steps, s.std_steps,
+        100 * s.mean_final_exposure, t.cpu_ms_per_step);
     std::fflush(stdout);
   };
   for (const double b : o.pocket_bonuses) {
@@ -134,6 +136,9 @@ int run_tune(const TuneOptions& o) {
   }
   for (const double w : o.lookahead_weights) {
     if (!(w >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --lookahead-weights {} is < 0", w));
+  }
+  for (const double m : o.switch_margins) {
+    if (!(m >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --switch-margins {} is < 0", m));
   }
   if (o.nearest) try_one("nearest", "exp");
   const std::size_t first_frontier = trials.size();
@@ -183,6 +188,10 @@ int run_tune(const TuneOptions& o) {
     f.lookahead_weight = v;
     return f.lookahead_top_k > 0;
   });
+  expand(o.switch_margins, [](planning::FrontierConfig& f, double v) {
+    f.switch_margin = v;
+    return true;
+  });
   for (const planning::FrontierConfig& g : grid) {
     for (const std::string& form : o.forms) {
       const auto& lambdas = form == "linear" ? o.linear_lambdas : form == "exp" ? o.exp_lambdas : o.rate_lambdas;
@@ -204,10 +213,11 @@ int run_tune(const TuneOptions& o) {
                                      });
   const planning::FrontierConfig& b = best->config;
   fmt::print(
-      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g}: success {:.2f}%, {:.1f} "
-      "steps{}\n",
+      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g} switch {:g}: "
+      "success {:.2f}%, {:.1f} steps{}\n",
       best->form, b.lambda, b.tour_cluster_size, b.tour_min_gain, b.pocket_bonus, b.pocket_radius, b.end_lambda,
-      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, 100 * best->summary.success_rate, best->summary.mean_steps,
+      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, b.switch_margin, 100 * best->summary.success_rate,
+      best->summary.mean_steps,
       o.nearest ? fmt::format(" (nearest frontier: {:.1f})", trials[0].summary.mean_steps) : std::string());
   auto settings = [](const Trial& t) {
     const planning::FrontierConfig& f = t.config;
@@ -220,7 +230,8 @@ int run_tune(const TuneOptions& o) {
                           {"end_lambda", f.end_lambda},
                           {"end_exposure", f.end_exposure},
                           {"lookahead_top_k", f.lookahead_top_k},
-                          {"lookahead_weight", f.lookahead_weight}};
+                          {"lookahead_weight", f.lookahead_weight},
+                          {"switch_margin", f.switch_margin}};
   };
   if (!o.json_out.empty()) {
     nlohmann::json j;
@@ -272,6 +283,9 @@ void add_tune_frontier_command(CLI::App& app, CommandTable& table) {
   cmd->add_option("--lookahead-top-ks", o->lookahead_top_ks, "lookahead widths to try (0 = no lookahead)")
       ->capture_default_str();
   cmd->add_option("--lookahead-weights", o->lookahead_weights, "lookahead weights of the second goal to try")
+      ->capture_default_str();
+  cmd->add_option("--switch-margins", o->switch_margins,
+                  "hysteresis margins to try (keep the previous goal unless beaten by this, relative; 0 = off)")
       ->capture_default_str();
   cmd->add_option("--path-gain-top-k", o->path_gain_top_k, "re-rank the K best goals by the gain along their path")
       ->capture_default_str();

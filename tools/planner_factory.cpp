@@ -82,6 +82,9 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
       ->capture_default_str();
   cmd.add_option("--lookahead-weight", options.frontier.lookahead_weight, "lookahead: weight of the second goal")
       ->capture_default_str();
+  cmd.add_option("--switch-margin", options.frontier.switch_margin,
+                 "keep the previous goal unless the best beats its score by this fraction (0 = off)")
+      ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

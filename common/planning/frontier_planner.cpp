@@ -30,6 +30,8 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: lookahead_top_k {} must be >= 0", config.lookahead_top_k));
   if (!(config.lookahead_weight >= 0.0))
     throw std::invalid_argument(fmt::format("frontier: lookahead_weight {} must be >= 0", config.lookahead_weight));
+  if (!(config.switch_margin >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: switch_margin {} must be >= 0", config.switch_margin));
   if (std::isnan(config.end_lambda))
     throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
@@ -47,6 +49,7 @@ std::string FrontierPlanner::name() const {
     extras += fmt::format(", lookahead {}x{:g}", config_.lookahead_top_k, config_.lookahead_weight);
   if (config_.end_lambda >= 0.0)
     extras += fmt::format(", end lambda={:g} from {:g}", config_.end_lambda, config_.end_exposure);
+  if (config_.switch_margin > 0.0) extras += fmt::format(", switch margin {:g}", config_.switch_margin);
   return fmt::format("frontier({}, lambda={:g}{}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
                      config_.all_cells ? ", all cells" : "", tour, extras);
 }
@@ -353,6 +356,10 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   }
   int best = -1;
   candidates_.clear();
+  // Which rule chose `best` (for the hysteresis), and the candidates the lookahead drew second goals from.
+  enum class Stage { kCells, kPathGain, kLookahead };
+  Stage final_stage = Stage::kCells;
+  std::size_t final_pool = 0;
   double best_score = -std::numeric_limits<double>::infinity();
   const int first_cluster =
       config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0 ? tour_first_cluster(input) : -1;
@@ -426,6 +433,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
         best_score = s;
       }
     }
+    final_stage = Stage::kPathGain;
     if (config_.lookahead_top_k > 0 && k_top > 1) {
       // Two-step lookahead: the best few first goals (by path score) plus the best second goal after each,
       // the second's cost counted from the agent through the first.
@@ -444,6 +452,25 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
           best_score = s;
         }
       }
+      final_stage = Stage::kLookahead;
+      final_pool = k_top;
+    }
+  }
+  if (config_.switch_margin > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0 && best >= 0 &&
+      previous_goal_ >= 0 && previous_goal_ != best && field_.distance(previous_goal_) > 0) {
+    // Hysteresis: the previous goal, scored by the same rule as the winner, stays the goal unless the
+    // winner beats it by switch_margin (relative).
+    const int p = previous_goal_;
+    const int u = utility(input, p);
+    if (u > 0) {
+      double s = 0.0;
+      if (final_stage == Stage::kCells) {
+        s = score(weighted(u), field_.distance(p));
+      } else {
+        s = score(path_utility(input, p), field_.distance(p));
+        if (final_stage == Stage::kLookahead) s += config_.lookahead_weight * second_goal_score(input, p, final_pool);
+      }
+      if (best_score - s <= config_.switch_margin * std::abs(s)) best = p;
     }
   }
   pocket_pass_ = PocketPass::kOff;

@@ -43,6 +43,10 @@
 //    goal added (times `lookahead_weight`): the second goal is one of the path_gain_top_k candidates, its
 //    utility without the cells the path to the first would expose, its cost the steps to the first plus
 //    the steps from there.
+// `switch_margin` m > 0 adds re-planning hysteresis (off by default; docs/RESULTS.md, "Tuning"): the previous
+// goal, while it is reachable and would still expose something, is scored by the same rule as this step's
+// winner (cell, path-gain or lookahead score) and stays the goal unless the winner's score exceeds it by more
+// than m times its magnitude, so near-equal goals on opposite sides cannot take turns.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -77,12 +81,13 @@ struct FrontierConfig {
   double end_exposure = 0.9;      // end game: known exposure (exposed / building cells) at which end_lambda applies
   int lookahead_top_k = 4;        // > 0: re-rank this many best goals by the best second goal after them
   double lookahead_weight = 1.0;  // lookahead: weight of the second goal's score
+  double switch_margin = 0.0;     // > 0: keep the previous goal unless the best beats it by this (relative)
 };
 
 class FrontierPlanner final : public Planner {
  public:
   // Throws std::invalid_argument for a negative lambda, path_gain_top_k, tour_cluster_size, pocket_bonus,
-  // pocket_radius, lookahead_top_k or lookahead_weight, a tour_min_gain under 1, an end_exposure outside
+  // pocket_radius, lookahead_top_k, lookahead_weight or switch_margin, a tour_min_gain under 1, an end_exposure outside
   // [0, 1], or a NaN end_lambda.
   explicit FrontierPlanner(const FrontierConfig& config);
 

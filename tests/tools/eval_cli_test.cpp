@@ -57,6 +57,8 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   const auto bad_json = dir.write("bad.json", "{\"planner\": \"frontier\"}");
   expect_cli_failure(dir, "eval --compare " + bad_json.string(), "bad.json");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --target -1", "--target -1");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --switch-margins 0.1 -0.5", "--switch-margins -0.5");
+  expect_cli_failure(dir, "eval --maps " + set + " --switch-margin -0.5", "switch_margin -0.5");
 }
 
 std::string shipped_predictor() {

@@ -204,6 +204,33 @@ TEST(FrontierPlanner, LookaheadPrefersTheGoalWithAGoodSecondGoalAfterIt) {
   EXPECT_EQ(first_goal(c, s).x, 24);
 }
 
+// The goal a planner picks in `s` after it chose a goal in `before` (the agent at the same cell).
+Cell goal_after(const FrontierConfig& config, const DrawnState& before, const DrawnState& s) {
+  const sim::RayTable rays(sim::SensorConfig{});
+  FrontierPlanner planner(config);
+  EXPECT_TRUE(planner.act(PlannerInput{before.knowledge, before.agent, rays}).has_value());
+  EXPECT_TRUE(planner.act(PlannerInput{s.knowledge, s.agent, rays}).has_value());
+  const int goal = planner.last_goal();
+  return Cell{goal % s.map.width, goal / s.map.width};
+}
+
+TEST(FrontierPlanner, SwitchMarginKeepsThePreviousGoalUnlessANewOneIsClearlyBetter) {
+  // First the right alcove (4 cells) beats the left one (3 cells); then the left one grows to 6 cells.
+  const DrawnState before = corridor_with_alcoves({{25, 4, 1}, {13, 3, 1}});
+  const DrawnState after = corridor_with_alcoves({{25, 4, 1}, {11, 6, 1}});
+  for (const int lookahead : {0, 4}) {
+    FrontierConfig c;
+    c.lookahead_top_k = lookahead;
+    ASSERT_GT(first_goal(c, before).x, before.agent.x) << "lookahead " << lookahead;
+    ASSERT_LT(first_goal(c, after).x, after.agent.x) << "lookahead " << lookahead;
+    EXPECT_LT(goal_after(c, before, after).x, after.agent.x) << "no margin: the planner switches to the left";
+    c.switch_margin = 0.5;  // the left alcove is not 50% better: the right one stays the goal
+    EXPECT_GT(goal_after(c, before, after).x, after.agent.x) << "lookahead " << lookahead;
+    c.switch_margin = 0.01;  // a margin it clears
+    EXPECT_LT(goal_after(c, before, after).x, after.agent.x) << "lookahead " << lookahead;
+  }
+}
+
 TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   FrontierConfig pocket;
   pocket.pocket_bonus = 2.0;
@@ -212,6 +239,8 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   FrontierConfig greedy;  // the greedy rule alone (the default looks ahead and has an end game)
   greedy.lookahead_top_k = 0;
   greedy.end_lambda = -1.0;
+  FrontierConfig hysteresis;
+  hysteresis.switch_margin = 0.3;
   FrontierConfig end_game;
   end_game.end_lambda = 0.1;
   end_game.end_exposure = 0.8;
@@ -223,6 +252,7 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
                                       pocket,
                                       end_game,
                                       lookahead,
+                                      hysteresis,
                                       greedy};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
@@ -266,6 +296,9 @@ TEST(FrontierPlanner, RejectsBadConfig) {
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
   c = FrontierConfig{};
   c.end_exposure = 1.5;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.switch_margin = -0.1;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
 }
 
