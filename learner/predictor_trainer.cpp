@@ -53,24 +53,82 @@ predict::DatasetConfig dataset_config(const PredictorTrainConfig& c, std::uint64
           .nearest_frontier = c.nearest_frontier};
 }
 
-// One batch, padded to canvas x canvas: input [B][canvas][canvas][3] (one-hot free / obstacle / unknown,
-// padding all zero), targets [B][canvas][canvas][1], the training loss's mask and weights, and the mask of
-// unobserved building cells (the validation metric every loss mode is compared on).
+// One batch, padded to the batch's own size: every sample's height and width after its symmetry, rounded up
+// to the network's stride, the largest of each over the batch (rows x cols). input [B][rows][cols][3] (one-hot
+// free / obstacle / unknown, padding all zero), targets [B][rows][cols][1], the training loss's mask and
+// weights, and the mask of unobserved building cells (the validation metric every loss mode is compared on).
+// The network is convolutional, so the size may change from batch to batch; padding only to the batch's
+// maps (not to the largest map of the set) is what makes varied-size sets such as d2 affordable.
 struct Batch {
   nn::Tensor input, targets, grad;
+  int rows = 0, cols = 0;
   std::vector<std::uint8_t> mask, unobserved;
   std::vector<float> weights;
   std::vector<std::uint8_t> observed, obstacle, building;  // one sample after its symmetry
 };
 
+}  // namespace
+
+void orient_batch(std::span<const std::pair<int, int>> sizes, int stride, std::span<int> symmetries) {
+  if (sizes.size() != symmetries.size())
+    throw std::invalid_argument(
+        fmt::format("orient_batch: {} sizes for {} symmetries", sizes.size(), symmetries.size()));
+  if (stride < 1) throw std::invalid_argument(fmt::format("orient_batch: stride {}", stride));
+  auto round_up = [stride](int v) { return (v + stride - 1) / stride * stride; };
+  int wide = -1;  // the batch's orientation: 1 when its first oriented sample ends up wider than tall
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const auto [w0, h0] = sizes[k];
+    if (round_up(w0) == round_up(h0)) continue;  // pads to a square either way
+    const auto [w, h] = predict::symmetric_size(w0, h0, symmetries[k]);
+    const int this_wide = w > h ? 1 : 0;
+    if (wide < 0) {
+      wide = this_wide;
+    } else if (this_wide != wide) {
+      symmetries[k] ^= 1;  // one quarter turn more or less: the same flip, the other orientation
+    }
+  }
+}
+
+SizeBuckets size_buckets(const predict::Dataset& d, int stride) {
+  if (stride < 1) throw std::invalid_argument(fmt::format("size_buckets: stride {}", stride));
+  auto round_up = [stride](int v) { return (v + stride - 1) / stride * stride; };
+  SizeBuckets out;
+  out.bucket_of.resize(d.samples.size());
+  for (std::size_t i = 0; i < d.samples.size(); ++i) {
+    const Map& m = d.maps.at(static_cast<std::size_t>(d.samples[i].map));
+    const std::pair<int, int> key{round_up(std::max(m.width, m.height)), round_up(std::min(m.width, m.height))};
+    const auto it = std::find(out.sides.begin(), out.sides.end(), key);
+    const auto b = static_cast<std::size_t>(it - out.sides.begin());
+    if (it == out.sides.end()) {
+      out.sides.push_back(key);
+      out.members.emplace_back();
+    }
+    out.members[b].push_back(i);
+    out.bucket_of[i] = static_cast<std::uint32_t>(b);
+  }
+  return out;
+}
+
+namespace {
+
 void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std::span<const int> symmetries,
-              int canvas, const PredictorTrainConfig& c, Batch& b) {
+              int stride, const PredictorTrainConfig& c, Batch& b) {
   const int n = static_cast<int>(picks.size());
-  b.input.resize(n, {canvas, canvas, models::kPredictorInputChannels});
+  auto round_up = [stride](int v) { return (v + stride - 1) / stride * stride; };
+  b.rows = b.cols = stride;
+  for (int k = 0; k < n; ++k) {
+    const Map& m = d.maps[static_cast<std::size_t>(d.samples[picks[static_cast<std::size_t>(k)]].map)];
+    const auto [w, h] = predict::symmetric_size(m.width, m.height, symmetries[static_cast<std::size_t>(k)]);
+    b.rows = std::max(b.rows, round_up(h));
+    b.cols = std::max(b.cols, round_up(w));
+  }
+  const int rows = b.rows;
+  const int cols = b.cols;
+  b.input.resize(n, {rows, cols, models::kPredictorInputChannels});
   b.input.set_zero();
-  b.targets.resize(n, {canvas, canvas, 1});
+  b.targets.resize(n, {rows, cols, 1});
   b.targets.set_zero();
-  const std::size_t plane = static_cast<std::size_t>(canvas) * static_cast<std::size_t>(canvas);
+  const std::size_t plane = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   b.mask.assign(plane * picks.size(), 0);
   b.unobserved.assign(plane * picks.size(), 0);
   b.weights.assign(plane * picks.size(), 0.0F);
@@ -95,7 +153,7 @@ void assemble(const predict::Dataset& d, std::span<const std::size_t> picks, std
         b.input.at(k, y, x, unknown ? 2 : v == models::kCellObstacle ? 1 : 0) = 1.0F;
         const bool wall = b.obstacle[i] != 0;
         b.targets.at(k, y, x, 0) = wall ? 1.0F : 0.0F;
-        const std::size_t o = static_cast<std::size_t>(k) * plane + static_cast<std::size_t>(y * canvas + x);
+        const std::size_t o = static_cast<std::size_t>(k) * plane + static_cast<std::size_t>(y * cols + x);
         const bool inside = b.building[i] != 0;
         b.unobserved[o] = inside && unknown ? 1 : 0;
         const CellLoss l = cell_loss(mode, c, inside, !unknown, wall);
@@ -132,7 +190,7 @@ struct ValidationLoss {
   double bce_unobserved = 0.0;  // plain BCE over their unobserved building cells
 };
 
-ValidationLoss validation_loss(models::MapPredictor& model, const predict::Dataset& val, int count, int canvas,
+ValidationLoss validation_loss(models::MapPredictor& model, const predict::Dataset& val, int count, int stride,
                                const PredictorTrainConfig& c, Batch& b) {
   ValidationLoss out;
   const int total = std::min(count, static_cast<int>(val.samples.size()));
@@ -143,9 +201,13 @@ ValidationLoss validation_loss(models::MapPredictor& model, const predict::Datas
   for (int first = 0; first < total; first += c.batch_size) {
     const int n = std::min(c.batch_size, total - first);
     picks.resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) picks[static_cast<std::size_t>(k)] = static_cast<std::size_t>(first + k);
+    // Evenly spread over the validation set (its samples come map by map, so the first `count` would be
+    // the first few maps only).
+    for (int k = 0; k < n; ++k)
+      picks[static_cast<std::size_t>(k)] =
+          static_cast<std::size_t>(first + k) * val.samples.size() / static_cast<std::size_t>(total);
     identity.assign(static_cast<std::size_t>(n), 0);
-    assemble(val, picks, identity, canvas, c, b);
+    assemble(val, picks, identity, stride, c, b);
     const nn::Tensor& logits = model.forward(b.input);
     double m1 = 0.0, m2 = 0.0;
     for (std::size_t i = 0; i < b.mask.size(); ++i) {
@@ -340,7 +402,7 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   const predict::Dataset val = cached_dataset(val_maps, dataset_config(c, 2), c, "validation.samples");
   spdlog::info(
       "dataset: {} training observations from {} maps, {} validation observations from {} maps, {:.0f}s; "
-      "{} parameters, input {}x{}",
+      "{} parameters, inputs padded per batch, at most {}x{}",
       train.samples.size(), train.maps.size(), val.samples.size(), val.maps.size(), seconds_since(t0),
       model->parameters().flat_size(), canvas, canvas);
   if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-predictor: the dataset is empty");
@@ -366,6 +428,15 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
   Batch val_batch;
   std::vector<std::size_t> picks(static_cast<std::size_t>(c.batch_size));
   std::vector<int> symmetries(static_cast<std::size_t>(c.batch_size));
+  std::vector<std::pair<int, int>> sizes;
+  const SizeBuckets buckets = size_buckets(train, stride);
+  spdlog::info("batches: {} size buckets (padded long x short side: samples){}", buckets.members.size(), [&] {
+    std::string text;
+    for (std::size_t b = 0; b < buckets.members.size(); ++b)
+      text += fmt::format(" {}x{}: {}", buckets.sides[b].first, buckets.sides[b].second, buckets.members[b].size());
+    return text;
+  }());
+  double pixels = 0.0;  // padded input cells trained on in this run (the mean batch size goes to the log)
   const double limit_s = c.max_minutes * 60.0;
   double loss_sum = 0.0;
   int loss_count = 0;
@@ -383,11 +454,27 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     const auto step_start = Clock::now();
     const float lr = c.learning_rate * static_cast<float>(1.0 - (1.0 - c.final_lr_fraction) * progress());
     adam->set_lr(lr);
+    // The first sample is drawn from all, the others from its size bucket (so each is uniform over all).
+    const std::vector<std::size_t>* bucket = nullptr;
     for (std::size_t k = 0; k < picks.size(); ++k) {
-      picks[k] = static_cast<std::size_t>(rng.next() % train.samples.size());
+      if (k == 0) {
+        picks[k] = static_cast<std::size_t>(rng.next() % train.samples.size());
+        bucket = &buckets.members[buckets.bucket_of[picks[k]]];
+      } else {
+        picks[k] = (*bucket)[static_cast<std::size_t>(rng.next() % bucket->size())];
+      }
       symmetries[k] = c.augment ? static_cast<int>(rng.next() % predict::kSymmetries) : 0;
     }
-    assemble(train, picks, symmetries, canvas, c, batch);
+    if (c.augment) {
+      sizes.resize(picks.size());
+      for (std::size_t k = 0; k < picks.size(); ++k) {
+        const Map& m = train.maps[static_cast<std::size_t>(train.samples[picks[k]].map)];
+        sizes[k] = {m.width, m.height};
+      }
+      orient_batch(sizes, stride, symmetries);
+    }
+    assemble(train, picks, symmetries, stride, c, batch);
+    pixels += static_cast<double>(batch.rows) * static_cast<double>(batch.cols) * static_cast<double>(picks.size());
     const nn::Tensor& logits = model->forward(batch.input);
     const double loss =
         nn::bce_with_logits(logits, batch.targets, batch.grad, {.weights = batch.weights, .mask = batch.mask});
@@ -402,7 +489,7 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     const double sps = static_cast<double>((state.step - steps_before) * c.batch_size) /
                        std::max(state.train_seconds - seconds_before, 1e-9);
     if (state.step % c.eval_every == 0 || state.step == c.total_steps) {
-      const ValidationLoss v = validation_loss(*model, val, c.validation_samples, canvas, c, val_batch);
+      const ValidationLoss v = validation_loss(*model, val, c.validation_samples, stride, c, val_batch);
       last_val = v.bce_unobserved;
       metrics << nlohmann::json{{"step", state.step},
                                 {"samples", state.step * c.batch_size},
@@ -423,8 +510,12 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
     if (seconds_since(last_log) >= c.log_seconds) {
       const double remaining = (1.0 - progress()) * state.train_seconds / std::max(progress(), 1e-9);
       spdlog::info(
-          "step {}/{} ({:.1f}%) | {:.0f} samples/s | loss {:.4f} | val BCE unobserved {:.4f} | lr {:.2e} | ETA {:.0f}s",
-          state.step, c.total_steps, 100.0 * progress(), sps, loss, last_val, lr, remaining);
+          "step {}/{} ({:.1f}%) | {:.0f} samples/s | mean input {:.0f} cells | loss {:.4f} | val BCE unobserved {:.4f} "
+          "| "
+          "lr {:.2e} | ETA {:.0f}s",
+          state.step, c.total_steps, 100.0 * progress(), sps,
+          pixels / static_cast<double>(std::max<std::int64_t>((state.step - steps_before) * c.batch_size, 1)), loss,
+          last_val, lr, remaining);
       last_log = Clock::now();
     }
     if (seconds_since(last_checkpoint) >= c.checkpoint_seconds) {

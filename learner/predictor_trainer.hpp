@@ -7,17 +7,22 @@
 //   loss    binary cross-entropy on P(obstacle), over the cells `loss_cells` selects (unobserved building
 //           cells by default: the observed ones are overlaid anyway), observed cells weighted by
 //           observed_weight, obstacle cells by obstacle_weight;
-//   batches uniformly drawn samples, each under a random flip / quarter turn, padded to the model's input;
+//   batches uniformly drawn samples of one size bucket (size_buckets), each under a random flip / quarter
+//           turn (one orientation per batch: orient_batch), padded to the batch's largest map rounded up to
+//           the network's stride;
 //   output  RUN_DIR/metrics.jsonl (one record per evaluation), RUN_DIR/checkpoints/latest.safetensors (model,
 //           Adam, counters: atomic, every checkpoint_seconds and at the end), RUN_DIR/predictor.safetensors
 //           (weights and the tuned δs, what the planners load).
 // Resuming from a checkpoint regenerates the same dataset from the seed and continues the RNG streams.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/grid/map.hpp"
+#include "common/predict/dataset.hpp"
 #include "common/util/config_table.hpp"
 
 namespace surveyor::learner {
@@ -92,6 +97,29 @@ struct PredictorTrainResult {
   double delta_obstacle = 0.0;
   std::filesystem::path predictor;  // RUN_DIR/predictor.safetensors
 };
+
+// Gives a batch one orientation so that it pads to little more than its largest map: after their symmetries,
+// every sample whose padded width and height differ (rounded up to `stride`) is as wide-or-tall as the
+// batch's first such sample; one that is not gets symmetry ^ 1 (the same flip with one quarter turn more or
+// less). sizes[k] = (width, height) of sample k's map before its symmetry. A uniformly drawn symmetry stays
+// uniform over the 8 (^ 1 is a bijection that swaps the orientation, and the first sample's is uniform), so
+// the augmentation is unchanged; maps that pad to a square (d1: 62 x 64 -> 64 x 64) are left alone, so d1
+// batches are what they were. Throws std::invalid_argument when the spans differ in length or stride < 1.
+void orient_batch(std::span<const std::pair<int, int>> sizes, int stride, std::span<int> symmetries);
+
+// The training samples grouped by the padded size of their map: (long side, short side), each rounded up to
+// `stride`, in order of first appearance; members in sample order. A batch draws its first sample from all
+// and the rest from that sample's bucket, so every sample of a batch is still uniform over the dataset (the
+// bucket is chosen with probability size / total) while the batch pads to one size: over the 1800 d2 training
+// maps (longest side 135) 4,721 padded cells per map on average instead of 160 x 160 = 25,600 for one
+// square canvas. One bucket (d1: every map 62 x 64) draws exactly as uniform batches did. Throws std::invalid_argument
+// when stride < 1.
+struct SizeBuckets {
+  std::vector<std::pair<int, int>> sides;         // bucket b: padded (long, short) side
+  std::vector<std::vector<std::size_t>> members;  // bucket b: sample indices
+  std::vector<std::uint32_t> bucket_of;           // sample i -> its bucket
+};
+[[nodiscard]] SizeBuckets size_buckets(const predict::Dataset& dataset, int stride);
 
 PredictorTrainResult train_predictor(const PredictorTrainOptions& options);
 
