@@ -137,6 +137,30 @@ TEST(PredictorCli, BadInputsExitOneNamingTheFileOrField) {
                      "missing.safetensors");
 }
 
+// d2: varied-size maps train through the size buckets, and the shipped d2 predictor loads with its δs and
+// predicts d2 maps far better than the observation alone (free F1 ~0.66 at 50% for d1 with nothing predicted).
+TEST(PredictorCli, TrainsOnVariedSizeD2MapsAndTheShippedD2PredictorScoresD2Maps) {
+  TempDir dir;
+  const std::string set = dir.file("d2.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d2 --count 5 --seed 100 --out " + set).exit_code, 0);
+  auto r = run_surveyor(dir, "train-predictor --maps " + set + " --out " + dir.file("run").string() + kTiny);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("size buckets"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("inputs padded per batch"), std::string::npos) << r.output;
+
+  const std::string json = dir.file("eval_d2.json").string();
+  r = run_surveyor(dir, "eval-predictor --maps " + set + " --checkpoint " + std::string(SURVEYOR_TEST_SOURCE_DIR) +
+                            "/deploy/models/predictor_d2.safetensors --levels 0.5 --threads 1 --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("delta_free 0 delta_obstacle 0.8"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(read_file(json));
+  const auto& level = j.at("levels").at(0);
+  EXPECT_EQ(level.at("maps"), 5);
+  EXPECT_GT(level.at("synthesized").at("free").at("f1").get<double>(), 0.95) << level.dump();
+  EXPECT_GT(level.at("synthesized").at("obstacle").at("f1").get<double>(), 0.6) << level.dump();
+  EXPECT_GT(level.at("synthesized").at("decided").get<double>(), 0.9) << level.dump();
+}
+
 std::string shipped_predictor() {
   return std::string(SURVEYOR_TEST_SOURCE_DIR) + "/deploy/models/predictor_d1.safetensors";
 }
