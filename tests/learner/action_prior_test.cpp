@@ -16,6 +16,7 @@
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
 #include "learner/ppo_learner.hpp"
+#include "tests/learner/ppo_test_support.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::learner {
@@ -195,14 +196,7 @@ TEST(ActionPrior, AnUntrainedGreedyPolicyPlansAsTheFrontierPlanner) {
 }
 
 TEST(ActionPrior, ConfigNamesTheBadField) {
-  auto message = [](const PpoConfig& c) {
-    try {
-      validate(c);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  auto message = [](const PpoConfig& c) { return testing::validation_message(c); };
   PpoConfig c;
   c.frontier_prior = -1.0F;
   EXPECT_NE(message(c).find("'frontier_prior' = -1"), std::string::npos) << message(c);

@@ -8,6 +8,7 @@
 #include "common/maps/generate.hpp"
 #include "common/rl/vec_env.hpp"
 #include "learner/ppo_config.hpp"
+#include "tests/learner/ppo_test_support.hpp"
 
 namespace surveyor::learner {
 namespace {
@@ -46,14 +47,7 @@ TEST(EndgameStarts, EpisodesBeginBetweenTheLevelsAndBelowTheTarget) {
 }
 
 TEST(EndgameStarts, ConfigNamesTheBadField) {
-  auto message = [](const PpoConfig& c) {
-    try {
-      validate(c);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  auto message = [](const PpoConfig& c) { return testing::validation_message(c); };
   PpoConfig c;
   c.endgame_fraction = 1.5;
   EXPECT_NE(message(c).find("'endgame_fraction' = 1.5"), std::string::npos) << message(c);

@@ -143,18 +143,16 @@ TEST(TrainLocal, SigtermSavesTheRunAndTheResumeContinuesIt) {
   testing::TempDir dir;
   const std::filesystem::path maps = testing::write_test_maps(dir);
   const std::filesystem::path run = dir.file("run");
-  const std::vector<std::string> small{"--obs_window=64", "--obs_output=64", "--num_envs=2",      "--num_steps=16",
-                                       "--threads=1",     "--max_steps=40",  "--frontier_prior=5"};
-  std::vector<std::string> argv{testing::bin("surveyor"),
-                                "train",
-                                "--local",
-                                "--maps",
-                                maps.string(),
-                                "--run-dir",
-                                run.string(),
-                                "--total_env_steps=100000000",
-                                "--log_every_seconds=0"};
-  argv.insert(argv.end(), small.begin(), small.end());
+  // surveyor train --local on the test maps into `run`, then `extra`.
+  auto train_argv = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> argv{
+        testing::bin("surveyor"), "train", "--local", "--maps", maps.string(), "--run-dir", run.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  };
+  const std::vector<std::string> argv =
+      train_argv({"--total_env_steps=100000000", "--log_every_seconds=0", "--obs_window=64", "--obs_output=64",
+                  "--num_envs=2", "--num_steps=16", "--threads=1", "--max_steps=40", "--frontier_prior=5"});
   auto train = std::make_unique<ChildProcess>(argv, dir.file("train.log"));
   ASSERT_TRUE(wait_for_file_text(dir.file("train.log"), "update 3/", 60s)) << train->log();
   train->kill(SIGTERM);
@@ -167,16 +165,8 @@ TEST(TrainLocal, SigtermSavesTheRunAndTheResumeContinuesIt) {
   EXPECT_GE(saved.info.counters.updates, 3);
   EXPECT_EQ(saved.info.config.frontier_prior, 5.0F);
 
-  std::vector<std::string> resume{testing::bin("surveyor"),
-                                  "train",
-                                  "--local",
-                                  "--maps",
-                                  maps.string(),
-                                  "--run-dir",
-                                  run.string(),
-                                  "--resume",
-                                  latest.string(),
-                                  "--total_env_steps=" + std::to_string((saved.info.counters.updates + 2) * 32)};
+  const std::vector<std::string> resume = train_argv(
+      {"--resume", latest.string(), "--total_env_steps=" + std::to_string((saved.info.counters.updates + 2) * 32)});
   auto more = std::make_unique<ChildProcess>(resume, dir.file("resume.log"));
   const auto rst = more->wait_for_exit(60s);
   ASSERT_TRUE(rst.has_value()) << more->log();
