@@ -252,11 +252,11 @@ TrainState state_from(const nn::Metadata& m, const std::filesystem::path& path) 
 
 }  // namespace
 
-LossCells parse_loss_cells(const std::string& s) {
-  if (s == "unobserved") return LossCells::kUnobserved;
-  if (s == "building") return LossCells::kBuilding;
-  if (s == "all") return LossCells::kAll;
-  throw std::invalid_argument(fmt::format("loss_cells = '{}' (unobserved | building | all)", s));
+LossCells parse_loss_cells(const std::string& text) {
+  if (text == "unobserved") return LossCells::kUnobserved;
+  if (text == "building") return LossCells::kBuilding;
+  if (text == "all") return LossCells::kAll;
+  throw std::invalid_argument(fmt::format("loss_cells = '{}' (unobserved | building | all)", text));
 }
 
 CellLoss cell_loss(LossCells mode, const PredictorTrainConfig& c, bool in_building, bool observed, bool obstacle) {
