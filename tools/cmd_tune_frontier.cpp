@@ -45,6 +45,7 @@ struct TuneOptions {
   std::vector<int> lookahead_top_ks{4};
   std::vector<double> lookahead_weights{1.0};
   std::vector<double> switch_margins{0.0};
+  std::vector<double> return_weights{0.0};
   bool all_cells = true;
   bool commit = false;
   bool nearest = true;
@@ -108,11 +109,12 @@ int run_tune(const TuneOptions& o) {
     const auto& s = t.summary;
     fmt::print(
         "{:<8} lambda {:>6.3f}  tour {:>3}/{:<3} pocket {:>4.2f}/{:<2} end {:>6.3f}@{:.2f} look {:>2}x{:<4.2f} "
-        "switch {:.2f}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure {:.2f}%  cpu {:.2f} ms/step\n",
+        "switch {:.2f}  return {:.2f}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure {:.2f}%  cpu {:.2f} "
+        "ms/step\n",
         t.form, t.config.lambda, t.config.tour_cluster_size, t.config.tour_min_gain, t.config.pocket_bonus,
         t.config.pocket_radius, t.config.end_lambda, t.config.end_exposure, t.config.lookahead_top_k,
-        t.config.lookahead_weight, t.config.switch_margin, 100 * s.success_rate, s.mean_steps, s.std_steps,
-        100 * s.mean_final_exposure, t.cpu_ms_per_step);
+        t.config.lookahead_weight, t.config.switch_margin, t.config.return_weight, 100 * s.success_rate, s.mean_steps,
+        s.std_steps, 100 * s.mean_final_exposure, t.cpu_ms_per_step);
     std::fflush(stdout);
   };
   for (const double b : o.pocket_bonuses) {
@@ -139,6 +141,9 @@ int run_tune(const TuneOptions& o) {
   }
   for (const double m : o.switch_margins) {
     if (!(m >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --switch-margins {} is < 0", m));
+  }
+  for (const double w : o.return_weights) {
+    if (!(w >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --return-weights {} is < 0", w));
   }
   if (o.nearest) try_one("nearest", "exp");
   const std::size_t first_frontier = trials.size();
@@ -168,9 +173,13 @@ int run_tune(const TuneOptions& o) {
     f.pocket_bonus = v;
     return true;
   });
+  expand(o.return_weights, [](planning::FrontierConfig& f, double v) {
+    f.return_weight = v;
+    return true;
+  });
   expand(o.pocket_radii, [](planning::FrontierConfig& f, int v) {
     f.pocket_radius = v;
-    return f.pocket_bonus > 0;
+    return f.pocket_bonus > 0 || f.return_weight > 0;
   });
   expand(o.end_lambdas, [](planning::FrontierConfig& f, double v) {
     f.end_lambda = v;
@@ -213,11 +222,11 @@ int run_tune(const TuneOptions& o) {
                                      });
   const planning::FrontierConfig& b = best->config;
   fmt::print(
-      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g} switch {:g}: "
+      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g} switch {:g} return {:g}: "
       "success {:.2f}%, {:.1f} steps{}\n",
       best->form, b.lambda, b.tour_cluster_size, b.tour_min_gain, b.pocket_bonus, b.pocket_radius, b.end_lambda,
-      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, b.switch_margin, 100 * best->summary.success_rate,
-      best->summary.mean_steps,
+      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, b.switch_margin, b.return_weight,
+      100 * best->summary.success_rate, best->summary.mean_steps,
       o.nearest ? fmt::format(" (nearest frontier: {:.1f})", trials[0].summary.mean_steps) : std::string());
   auto settings = [](const Trial& t) {
     const planning::FrontierConfig& f = t.config;
@@ -231,7 +240,8 @@ int run_tune(const TuneOptions& o) {
                           {"end_exposure", f.end_exposure},
                           {"lookahead_top_k", f.lookahead_top_k},
                           {"lookahead_weight", f.lookahead_weight},
-                          {"switch_margin", f.switch_margin}};
+                          {"switch_margin", f.switch_margin},
+                          {"return_weight", f.return_weight}};
   };
   if (!o.json_out.empty()) {
     nlohmann::json j;
@@ -286,6 +296,9 @@ void add_tune_frontier_command(CLI::App& app, CommandTable& table) {
       ->capture_default_str();
   cmd->add_option("--switch-margins", o->switch_margins,
                   "hysteresis margins to try (keep the previous goal unless beaten by this, relative; 0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--return-weights", o->return_weights,
+                  "return-walk cost weights to try (lookahead goals pay for the pocket cells they leave; 0 = off)")
       ->capture_default_str();
   cmd->add_option("--path-gain-top-k", o->path_gain_top_k, "re-rank the K best goals by the gain along their path")
       ->capture_default_str();

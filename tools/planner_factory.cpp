@@ -85,6 +85,9 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--switch-margin", options.frontier.switch_margin,
                  "keep the previous goal unless the best beats its score by this fraction (0 = off)")
       ->capture_default_str();
+  cmd.add_option("--return-weight", options.frontier.return_weight,
+                 "lookahead goals pay this times the walk back to the pocket cells they leave (0 = off)")
+      ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

@@ -32,6 +32,8 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: lookahead_weight {} must be >= 0", config.lookahead_weight));
   if (!(config.switch_margin >= 0.0))
     throw std::invalid_argument(fmt::format("frontier: switch_margin {} must be >= 0", config.switch_margin));
+  if (!(config.return_weight >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: return_weight {} must be >= 0", config.return_weight));
   if (std::isnan(config.end_lambda))
     throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
@@ -50,6 +52,8 @@ std::string FrontierPlanner::name() const {
   if (config_.end_lambda >= 0.0)
     extras += fmt::format(", end lambda={:g} from {:g}", config_.end_lambda, config_.end_exposure);
   if (config_.switch_margin > 0.0) extras += fmt::format(", switch margin {:g}", config_.switch_margin);
+  if (config_.return_weight > 0.0)
+    extras += fmt::format(", return walk {:g}/{}", config_.return_weight, config_.pocket_radius);
   return fmt::format("frontier({}, lambda={:g}{}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
                      config_.all_cells ? ", all cells" : "", tour, extras);
 }
@@ -92,7 +96,13 @@ int FrontierPlanner::count_from(const PlannerInput& input, int i) {
         if (collect_virtual_) virtual_cells_.push_back(c);
         ++gain;
         if (pocket_pass_ == PocketPass::kRecord) {
-          // Candidates come by increasing distance: the last one to reach a cell is its farthest viewpoint.
+          // Candidates come by increasing distance: the first one to reach a cell is its nearest viewpoint,
+          // the last one its farthest.
+          if (far_step_[cs] != step_) {
+            near_[cs] = d;
+            near_cell_[cs] = i;
+            recorded_.push_back(c);
+          }
           far_step_[cs] = step_;
           far_[cs] = d;
         } else if (pocket_pass_ == PocketPass::kCount && far_step_[cs] == step_ && far_[cs] <= config_.pocket_radius) {
@@ -128,17 +138,46 @@ double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, s
   return best;
 }
 
+double FrontierPlanner::path_score(const PlannerInput& input, int goal) {
+  const std::int32_t to_goal = field_.distance(goal);
+  if (pocket_cells_.empty()) return score(path_utility(input, goal), to_goal);
+  collect_virtual_ = true;
+  virtual_cells_.clear();
+  const double s = score(path_utility(input, goal), to_goal);
+  collect_virtual_ = false;
+  // The pocket cells the path would expose are not left behind; the others are charged the walk back from
+  // the goal to the nearest pocket viewpoint.
+  const std::int32_t back = pocket_field_.distance(goal);
+  const double later = back == DistanceField::kUnreachable ? 0.0 : score(1.0, to_goal + back);
+  ++stamp_value_;
+  if (stamp_value_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_value_ = 1;
+  }
+  for (const int c : virtual_cells_) stamp_[static_cast<std::size_t>(c)] = stamp_value_;
+  double charge = 0.0;
+  for (const int c : pocket_cells_) {
+    const auto cs = static_cast<std::size_t>(c);
+    if (stamp_[cs] == stamp_value_) continue;
+    charge += std::max(0.0, score(1.0, near_[cs]) - later);
+  }
+  return s - config_.return_weight * charge;
+}
+
 void FrontierPlanner::begin_pockets(const sim::KnowledgeMap& k) {
   const auto cells = static_cast<std::size_t>(k.width() * k.height());
   if (far_step_.size() != cells) {
     far_step_.assign(cells, 0);
     far_.assign(cells, 0);
+    near_.assign(cells, 0);
+    near_cell_.assign(cells, 0);
     step_ = 0;
   }
   if (++step_ == 0) {  // wrapped: clear so old marks cannot alias
     std::fill(far_step_.begin(), far_step_.end(), 0);
     step_ = 1;
   }
+  recorded_.clear();
   pocket_pass_ = PocketPass::kRecord;
 }
 
@@ -377,7 +416,9 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     }
   }
   const bool pockets = config_.pocket_bonus > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0;
-  if (pockets) begin_pockets(k);
+  const bool returns = config_.return_weight > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0;
+  pocket_cells_.clear();
+  if (pockets || returns) begin_pockets(k);
   for (const int i : field_.order()) {
     if (first_cluster >= 0) break;  // increasing distance: ties already favour the nearer cell
     // The agent's own cell is never a goal (after sensing it cannot be a frontier anyway, but a
@@ -398,6 +439,17 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       best_score = s;
     }
   }
+  if (returns) {
+    for (const int c : recorded_) {
+      if (far_[static_cast<std::size_t>(c)] <= config_.pocket_radius) pocket_cells_.push_back(c);
+    }
+    if (!pocket_cells_.empty()) {
+      viewpoints_.clear();
+      for (const int c : pocket_cells_) viewpoints_.push_back(near_cell_[static_cast<std::size_t>(c)]);
+      pocket_field_.compute_multi(k, viewpoints_);
+    }
+  }
+  pocket_pass_ = PocketPass::kOff;
   if (pockets) {
     // Every viewpoint of a pocket cell is within pocket_radius steps, so only the candidates that near can
     // see one: re-score them with their pocket cells weighted.
@@ -426,7 +478,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;
-      const double s = score(path_utility(input, i), field_.distance(i));
+      const double s = path_score(input, i);
       candidates_[c].score = s;
       if (s > best_score || (s == best_score && i == previous_goal_)) {
         best = i;
@@ -467,8 +519,10 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       if (final_stage == Stage::kCells) {
         s = score(weighted(u), field_.distance(p));
       } else {
-        s = score(path_utility(input, p), field_.distance(p));
-        if (final_stage == Stage::kLookahead) s += config_.lookahead_weight * second_goal_score(input, p, final_pool);
+        s = path_score(input, p);
+        if (final_stage == Stage::kLookahead) {
+          s += config_.lookahead_weight * second_goal_score(input, p, final_pool);
+        }
       }
       if (best_score - s <= config_.switch_margin * std::abs(s)) best = p;
     }

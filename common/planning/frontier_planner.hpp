@@ -47,6 +47,13 @@
 // goal, while it is reachable and would still expose something, is scored by the same rule as this step's
 // winner (cell, path-gain or lookahead score) and stays the goal unless the winner's score exceeds it by more
 // than m times its magnitude, so near-equal goals on opposite sides cannot take turns.
+// `return_weight` w > 0 adds a return-walk cost to the path-gain re-ranking (off by default; docs/RESULTS.md,
+// "Tuning"): an unknown cell whose every viewpoint lies within `pocket_radius` steps of the agent (a pocket
+// cell, as for the pocket bonus) and that the path to a goal would not expose is left behind by that goal;
+// it is charged w * (score(1, d) - score(1, D + b)), what it is worth now (d: steps to its nearest viewpoint)
+// less what it is worth after the walk to the goal and back (D: steps to the goal, b: steps from the goal to
+// the nearest of the pocket cells' nearest viewpoints), and the goal's path score loses the sum (so the
+// lookahead's first goals carry it too).
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -82,13 +89,14 @@ struct FrontierConfig {
   int lookahead_top_k = 4;        // > 0: re-rank this many best goals by the best second goal after them
   double lookahead_weight = 1.0;  // lookahead: weight of the second goal's score
   double switch_margin = 0.0;     // > 0: keep the previous goal unless the best beats it by this (relative)
+  double return_weight = 0.0;     // > 0: lookahead goals pay for the pocket cells they leave behind (walk back)
 };
 
 class FrontierPlanner final : public Planner {
  public:
   // Throws std::invalid_argument for a negative lambda, path_gain_top_k, tour_cluster_size, pocket_bonus,
-  // pocket_radius, lookahead_top_k, lookahead_weight or switch_margin, a tour_min_gain under 1, an end_exposure outside
-  // [0, 1], or a NaN end_lambda.
+  // pocket_radius, lookahead_top_k, lookahead_weight, switch_margin or return_weight, a tour_min_gain under 1, an
+  // end_exposure outside [0, 1], or a NaN end_lambda.
   explicit FrontierPlanner(const FrontierConfig& config);
 
   [[nodiscard]] std::string name() const override;
@@ -110,6 +118,8 @@ class FrontierPlanner final : public Planner {
   // Lookahead: score of the best second goal among candidates_[0..n) after `goal`, with the cells the path
   // to `goal` would expose (marked in virtual_) already known.
   double second_goal_score(const PlannerInput& input, int goal, std::size_t n);
+  // The path-gain score of `goal`, less the return-walk cost of the pocket cells (pocket_cells_) it leaves.
+  double path_score(const PlannerInput& input, int goal);
   // Pocket bonus: the candidate pass that follows records each unknown cell's farthest viewpoint.
   void begin_pockets(const sim::KnowledgeMap& k);
   enum class PocketPass {
@@ -140,7 +150,13 @@ class FrontierPlanner final : public Planner {
   std::vector<std::int32_t> far_;        // pocket bonus: per unknown cell, its farthest viewpoint's distance
   std::vector<std::uint32_t> far_step_;  // the step far_ was written at (so it needs no clearing)
   std::uint32_t step_ = 0;
-  int pockets_ = 0;  // pocket cells among those count_from counted since begin_count
+  std::vector<std::int32_t> near_;       // per unknown cell, its nearest viewpoint's distance (written with far_)
+  std::vector<std::int32_t> near_cell_;  // ... and that viewpoint
+  std::vector<int> recorded_;            // the unknown cells the record pass saw this step
+  std::vector<int> pocket_cells_;        // return-walk cost: the pocket cells of this step
+  std::vector<int> viewpoints_;          // ... their nearest viewpoints
+  DistanceField pocket_field_;           // ... and the distances from those viewpoints
+  int pockets_ = 0;                      // pocket cells among those count_from counted since begin_count
   PocketPass pocket_pass_ = PocketPass::kOff;
   DistanceField second_field_;         // lookahead: distances from a first goal
   std::vector<std::uint8_t> virtual_;  // lookahead: 1 for a cell the path to the first goal would expose

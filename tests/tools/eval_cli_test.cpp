@@ -59,6 +59,8 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --target -1", "--target -1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --switch-margins 0.1 -0.5", "--switch-margins -0.5");
   expect_cli_failure(dir, "eval --maps " + set + " --switch-margin -0.5", "switch_margin -0.5");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --return-weights 1 -2", "--return-weights -2");
+  expect_cli_failure(dir, "eval --maps " + set + " --return-weight -2", "return_weight -2");
 }
 
 std::string shipped_predictor() {

@@ -156,6 +156,20 @@ TEST(FrontierPlanner, PocketBonusFinishesThePocketBesideTheAgentFirst) {
   EXPECT_GT(first_goal(c, s).x, s.agent.x);
 }
 
+TEST(FrontierPlanner, ReturnWalkCostFinishesThePocketTheDoorwayGoalWouldLeaveBehind) {
+  const DrawnState s = alcove_and_room();
+  FrontierConfig c;  // defaults: no return-walk cost; the lookahead weighs the doorway goals
+  ASSERT_GT(first_goal(c, s).x, s.agent.x) << "without the charge a step towards the doorway wins";
+  c.return_weight = 8.0;
+  c.pocket_radius = 10;  // the alcove's viewpoints are 7-10 steps away: its 2 cells are pocket cells
+  EXPECT_LT(first_goal(c, s).x, s.agent.x) << "leaving the alcove costs the walk back to it";
+  c.pocket_radius = 8;  // the alcove has viewpoints farther away: no pocket, nothing charged
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.pocket_radius = 10;
+  c.return_weight = 2.0;  // too small a charge to outweigh the doorway
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+}
+
 TEST(FrontierPlanner, EndLambdaAppliesOnceTheKnownExposureReachesEndExposure) {
   const DrawnState s = alcove_and_room();
   FrontierConfig c;  // lambda 0.3: a few steps towards the doorway
@@ -241,6 +255,9 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   greedy.end_lambda = -1.0;
   FrontierConfig hysteresis;
   hysteresis.switch_margin = 0.3;
+  FrontierConfig return_walk;
+  return_walk.return_weight = 8.0;
+  return_walk.pocket_radius = 10;
   FrontierConfig end_game;
   end_game.end_lambda = 0.1;
   end_game.end_exposure = 0.8;
@@ -253,6 +270,7 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
                                       end_game,
                                       lookahead,
                                       hysteresis,
+                                      return_walk,
                                       greedy};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
@@ -294,6 +312,10 @@ TEST(FrontierPlanner, RejectsBadConfig) {
   c = FrontierConfig{};
   c.lookahead_top_k = -1;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.return_weight = -1.0;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+
   c = FrontierConfig{};
   c.end_exposure = 1.5;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
