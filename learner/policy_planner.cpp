@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "common/sim/observation.hpp"
+#include "learner/ppo_config.hpp"
 
 namespace surveyor::learner {
 
@@ -10,7 +11,7 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
     : policy_(std::move(policy)),
       options_(options),
       fallback_(options.fallback),
-      hint_planner_(planning::FrontierConfig{}),
+      hint_planner_(hint_planner_config()),
       rng_(options.seed) {
   const sim::ObservationConfig& o = policy_->observation();
   observation_.resize(static_cast<std::size_t>(o.bytes()));
@@ -52,12 +53,12 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
   }
   sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_);
   std::uint8_t hint = rl::kNoHint;
+  std::span<const std::uint8_t> hints;  // none for a policy without the prior
   if (policy_->uses_hints()) {
     const std::optional<int> h = hint_planner_.act(input);
     if (h) hint = static_cast<std::uint8_t>(*h);
+    hints = std::span<const std::uint8_t>(&hint, 1);
   }
-  const std::span<const std::uint8_t> hints =
-      policy_->uses_hints() ? std::span<const std::uint8_t>(&hint, 1) : std::span<const std::uint8_t>{};
   int action = 0;
   if (options_.sample) {
     float log_prob = 0.0F, value = 0.0F;

@@ -24,6 +24,8 @@ std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& e
   return moves;
 }
 
+planning::FrontierConfig hint_planner_config() { return planning::FrontierConfig{}; }
+
 std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network, const PpoConfig& config) {
   return std::make_unique<rl::Policy>(std::move(network), vec_env_config(config, 1, 0).observation,
                                       config.frontier_prior);
@@ -143,7 +145,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.random_start = c.random_start;
   v.threads = c.env_threads;
   if (c.frontier_prior > 0.0F) {
-    v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}); };
+    v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(hint_planner_config()); };
   }
   if (c.endgame_fraction > 0.0) {
     v.endgame.fraction = c.endgame_fraction;

@@ -72,17 +72,17 @@ double Policy::add_prior_kl(std::span<const float> outputs, std::span<const std:
     if (hints[i] == kNoHint) continue;
     nn::log_softmax(outputs.subspan(i * kNetOutputs, kNumActions), lp);
     double kl = 0.0;
-    double log_q[kNumActions];
+    double pi[kNumActions], log_ratio[kNumActions];  // pi_a, log pi_a - log q_a
     for (int a = 0; a < kNumActions; ++a) {
-      log_q[a] = (a == hints[i] ? hint_weight_ : 0.0) - log_norm;
-      kl += std::exp(static_cast<double>(lp[a])) * (lp[a] - log_q[a]);
+      pi[a] = std::exp(static_cast<double>(lp[a]));
+      log_ratio[a] = lp[a] - ((a == hints[i] ? hint_weight_ : 0.0) - log_norm);
+      kl += pi[a] * log_ratio[a];
     }
     total += kl;
     // d KL / d z_a = pi_a (log pi_a - log q_a - KL)
     for (int a = 0; a < kNumActions; ++a) {
-      const double pi = std::exp(static_cast<double>(lp[a]));
       grad[i * kNetOutputs + static_cast<std::size_t>(a)] +=
-          static_cast<float>(coef * inv_n * pi * (lp[a] - log_q[a] - kl));
+          static_cast<float>(coef * inv_n * pi[a] * (log_ratio[a] - kl));
     }
   }
   return total * inv_n;
