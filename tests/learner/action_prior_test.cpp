@@ -207,6 +207,35 @@ TEST(ActionPrior, ConfigNamesTheBadField) {
   c.prior_kl_coef = 1.0F;
   c.frontier_prior = 0.0F;
   EXPECT_NE(message(c).find("'prior_kl_coef' = 1 needs frontier_prior"), std::string::npos) << message(c);
+  c.frontier_prior = 60.0F;
+  c.prior_kl_coef = 0.0F;
+  EXPECT_NE(message(c).find("'frontier_prior' = 60 is outside [0, 50]"), std::string::npos) << message(c);
+  c.frontier_prior = 5.0F;
+  c.prior_kl_coef = 101.0F;
+  EXPECT_NE(message(c).find("'prior_kl_coef' = 101 is outside [0, 100]"), std::string::npos) << message(c);
+}
+
+// A VecEnv with no stepping thread, or a hinted policy on envs without a hint planner, is refused by name.
+TEST(ActionPrior, MisconfiguredEnvsAndWorkersAreRefused) {
+  const std::vector<Map> maps{testing::empty_room(20, 14)};
+  PpoConfig c = prior_config(5.0F);
+  rl::VecEnvConfig v = vec_env_config(c, 2, 1);
+  v.threads = 0;
+  try {
+    rl::VecEnv envs(v, maps);
+    ADD_FAILURE() << "a VecEnv with 0 threads was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("threads = 0"), std::string::npos) << e.what();
+  }
+  auto hinted = make_policy(c, 1);
+  rl::RolloutWorker worker("w", vec_env_config(prior_config(0.0F), 2, 1), maps, *hinted, 1);
+  rl::RolloutChunk chunk;
+  try {
+    worker.collect(4, 0, chunk);
+    ADD_FAILURE() << "a hinted policy collected on envs without hints";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no hint planner"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
