@@ -12,7 +12,8 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
       options_(options),
       fallback_(options.fallback),
       hint_planner_(hint_planner_config()),
-      rng_(options.seed) {
+      rng_(options.seed),
+      goals_(policy_->goal_actions()) {
   const sim::ObservationConfig& o = policy_->observation();
   observation_.resize(static_cast<std::size_t>(o.bytes()));
   scratch_.resize(o.scratch_bytes());
@@ -20,6 +21,8 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
 
 std::string PolicyPlanner::name() const {
   std::string n = options_.sample ? "ppo (sampled)" : "ppo (greedy)";
+  if (policy_->goal_actions().enabled())
+    n += fmt::format(", goal actions (<= {} moves each)", policy_->goal_actions().max_moves);
   if (policy_->uses_hints()) n += fmt::format(", frontier prior {}", policy_->hint_weight());
   if (options_.fallback_after > 0)
     n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);
@@ -29,6 +32,7 @@ std::string PolicyPlanner::name() const {
 void PolicyPlanner::reset() {
   fallback_.reset();
   hint_planner_.reset();
+  goals_.begin_episode();
   last_exposed_ = -1;
   stalled_moves_ = 0;
   falling_back_ = false;
@@ -51,6 +55,18 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
     }
     // Nothing left for the frontier planner to reach: let the policy move (the episode ends at the limit).
   }
+  if (policy_->goal_actions().enabled()) {
+    // Carry the running decision out; at its end, decide again.
+    if (std::optional<int> move = goals_.next_move(input)) return move;
+    goals_.decide(input);
+    if (!goals_.has_goals()) return std::nullopt;  // nothing reachable left to expose
+    sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_,
+                            goals_.goal_paths());
+    const std::uint8_t hint = 0;  // the prior's action: the planner's own goal
+    goals_.begin(
+        choose(policy_->uses_hints() ? std::span<const std::uint8_t>(&hint, 1) : std::span<const std::uint8_t>{}));
+    return goals_.next_move(input);
+  }
   sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_);
   std::uint8_t hint = rl::kNoHint;
   std::span<const std::uint8_t> hints;  // none for a policy without the prior
@@ -59,6 +75,10 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
     if (h) hint = static_cast<std::uint8_t>(*h);
     hints = std::span<const std::uint8_t>(&hint, 1);
   }
+  return choose(hints);
+}
+
+int PolicyPlanner::choose(std::span<const std::uint8_t> hints) {
   int action = 0;
   if (options_.sample) {
     float log_prob = 0.0F, value = 0.0F;

@@ -12,6 +12,8 @@
 //
 // A policy with an action prior (rl::Policy::uses_hints) gets its hint from its own frontier planner with
 // the default settings, asked at every state of the episode as in training (rl::VecEnv).
+// A policy over goal actions (rl::Policy::goal_actions) decides among the ranked goals at a decision point
+// and the planner returns the moves that carry the decision out, one per act(), as rl::VecEnv does.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -22,6 +24,7 @@
 #include "common/nn/rng.hpp"
 #include "common/planning/frontier_planner.hpp"
 #include "common/planning/planner.hpp"
+#include "common/rl/goal_actions.hpp"
 #include "common/rl/policy.hpp"
 
 namespace surveyor::learner {
@@ -45,11 +48,14 @@ class PolicyPlanner final : public planning::Planner {
   [[nodiscard]] std::int64_t fallback_moves() const override { return fallback_moves_; }
 
  private:
+  int choose(std::span<const std::uint8_t> hints);  // the policy's action for observation_
+
   std::unique_ptr<rl::Policy> policy_;
   PolicyPlannerOptions options_;
   planning::FrontierPlanner fallback_;
   planning::FrontierPlanner hint_planner_;
   nn::Rng rng_;
+  rl::GoalActions goals_;
   std::vector<std::uint8_t> observation_, scratch_;
   int last_exposed_ = -1;
   int stalled_moves_ = 0;

@@ -27,8 +27,8 @@ std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& e
 planning::FrontierConfig hint_planner_config() { return planning::FrontierConfig{}; }
 
 std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network, const PpoConfig& config) {
-  return std::make_unique<rl::Policy>(std::move(network), vec_env_config(config, 1, 0).observation,
-                                      config.frontier_prior);
+  const rl::VecEnvConfig v = vec_env_config(config, 1, 0);
+  return std::make_unique<rl::Policy>(std::move(network), v.observation, config.frontier_prior, v.goal_actions);
 }
 
 ConfigTable ppo_config_table(PpoConfig& c) {
@@ -52,6 +52,8 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("frontier_prior", &c.frontier_prior,
         "action prior: added to the logit of the frontier planner's move (0 = off, the paper's policy)");
   t.add("prior_kl_coef", &c.prior_kl_coef, "loss weight of KL(policy || frontier prior) (needs frontier_prior > 0)");
+  t.add("goal_max_moves", &c.goal_max_moves,
+        "> 0: actions are the frontier planner's 8 best goals, at most this many moves each (0 = moves)");
   t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
@@ -117,6 +119,8 @@ void validate(const PpoConfig& c) {
   if (c.prior_kl_coef > 0.0F && c.frontier_prior == 0.0F)
     bad("prior_kl_coef", c.prior_kl_coef, "needs frontier_prior > 0 (there is no prior to stay near)");
   if (c.env_threads < 1 || c.env_threads > 64) bad("env_threads", c.env_threads, "is outside 1..64");
+  if (c.goal_max_moves < 0 || c.goal_max_moves > c.max_steps)
+    bad("goal_max_moves", c.goal_max_moves, "is outside 0..max_steps");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -144,7 +148,9 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.seed = seed;
   v.random_start = c.random_start;
   v.threads = c.env_threads;
-  if (c.frontier_prior > 0.0F) {
+  v.goal_actions.max_moves = c.goal_max_moves;
+  v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
+  if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
     v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(hint_planner_config()); };
   }
   if (c.endgame_fraction > 0.0) {

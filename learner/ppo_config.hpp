@@ -37,6 +37,11 @@ struct PpoConfig {
   // state, so the network learns a residual on the baseline planner. 0 = off (the paper's policy).
   float frontier_prior = 0.0F;
   float prior_kl_coef = 0.0F;  // loss += this * KL(pi || prior): keeps the residual small unless it pays
+  // Goal action space (common/rl/goal_actions.hpp): > 0 makes the 8 actions the frontier planner's 8 best
+  // goals, each decision carried out for at most this many moves, with 8 goal-path channels in the image
+  // (an env step, a rollout transition and total_env_steps then count decisions; episode lengths count
+  // moves). With frontier_prior the prior is on action 0, the planner's own goal. 0 = moves (the paper's).
+  int goal_max_moves = 0;
 
   int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.

@@ -382,6 +382,34 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   return tour_nodes_[0];
 }
 
+std::vector<int> FrontierPlanner::ranked_goals(const PlannerInput& input, int count) {
+  reset();
+  ranking_count_ = static_cast<std::size_t>(std::max(count, 0));
+  (void)act(input);
+  ranking_count_ = 0;
+  return ranking_;
+}
+
+void FrontierPlanner::rank_candidates(int best, std::size_t path_top) {
+  ranking_.clear();
+  if (best < 0) return;
+  ranking_.push_back(best);
+  // Groups in the order of the rules that scored them last, each best first; a cell is listed once.
+  auto append = [&](std::vector<Candidate>::iterator first, std::vector<Candidate>::iterator last) {
+    std::sort(first, last, [](const Candidate& a, const Candidate& b) {
+      return a.score > b.score || (a.score == b.score && a.cell < b.cell);
+    });
+    for (auto it = first; it != last && ranking_.size() < ranking_count_; ++it) {
+      if (std::find(ranking_.begin(), ranking_.end(), it->cell) == ranking_.end()) ranking_.push_back(it->cell);
+    }
+  };
+  append(lookahead_scores_.begin(), lookahead_scores_.end());
+  const auto split = candidates_.begin() + static_cast<std::ptrdiff_t>(std::min(path_top, candidates_.size()));
+  append(candidates_.begin(), split);
+  append(split, candidates_.end());
+  if (ranking_.size() > ranking_count_) ranking_.resize(ranking_count_);
+}
+
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.compute(k, input.agent);
@@ -399,6 +427,8 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   enum class Stage { kCells, kPathGain, kLookahead };
   Stage final_stage = Stage::kCells;
   std::size_t final_pool = 0;
+  std::size_t path_top = 0;  // candidates_[0..path_top) hold path-gain scores (the ranking's second group)
+  lookahead_scores_.clear();
   double best_score = -std::numeric_limits<double>::infinity();
   const int first_cluster =
       config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0 ? tour_first_cluster(input) : -1;
@@ -486,6 +516,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       }
     }
     final_stage = Stage::kPathGain;
+    path_top = k_top;
     if (config_.lookahead_top_k > 0 && k_top > 1) {
       // Two-step lookahead: the best few first goals (by path score) plus the best second goal after each,
       // the second's cost counted from the agent through the first.
@@ -499,6 +530,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       for (std::size_t c = 0; c < l_top; ++c) {
         const int i = firsts[c].cell;
         const double s = firsts[c].score + config_.lookahead_weight * second_goal_score(input, i, k_top);
+        lookahead_scores_.push_back(Candidate{s, i});
         if (s > best_score || (s == best_score && i == previous_goal_)) {
           best = i;
           best_score = s;
@@ -529,6 +561,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   }
   pocket_pass_ = PocketPass::kOff;
   previous_goal_ = best;
+  if (ranking_count_ > 0) rank_candidates(best, path_top);
   if (best < 0) return std::nullopt;
   return field_.first_action_towards(k, Cell{best % k.width(), best / k.width()});
 }

@@ -107,6 +107,11 @@ class FrontierPlanner final : public Planner {
   [[nodiscard]] int utility(const PlannerInput& input, int i);
   // The goal chosen by the last act() call, -1 if none.
   [[nodiscard]] int last_goal() const { return previous_goal_; }
+  // The planner's candidate goals at this state, best first: the goal act() would choose, then the others
+  // in the order of the rule that ranked them last (lookahead, then path gain, then cell score), at most
+  // `count` cells. The ranking forgets the previous goal first (reset()), so it depends on the state alone
+  // (the goal action space replays episodes and must rank the same). Empty when nothing is reachable.
+  [[nodiscard]] std::vector<int> ranked_goals(const PlannerInput& input, int count);
 
  private:
   [[nodiscard]] double score(double utility, int cost) const;
@@ -163,6 +168,12 @@ class FrontierPlanner final : public Planner {
   std::vector<int> virtual_cells_;     // lookahead: those cells (to clear virtual_)
   bool collect_virtual_ = false;       // count_from also appends what it counts to virtual_cells_
   std::vector<Candidate> candidates_;
+  // ranked_goals: act() ranks its candidates into ranking_ (at most ranking_count_; 0 = not asked, the
+  // usual act() does no extra work); lookahead_scores_ are the lookahead's first goals with their scores.
+  void rank_candidates(int best, std::size_t path_top);
+  std::size_t ranking_count_ = 0;
+  std::vector<int> ranking_;
+  std::vector<Candidate> lookahead_scores_;
   std::vector<int> path_;
   int previous_goal_ = -1;
 

@@ -9,9 +9,16 @@
 
 namespace surveyor::rl {
 
-Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation, float hint_weight)
-    : model_(std::move(model)), observation_(observation), hint_weight_(hint_weight) {
+Policy::Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation, float hint_weight,
+               const GoalActionConfig& goal_actions)
+    : model_(std::move(model)), observation_(observation), hint_weight_(hint_weight), goal_actions_(goal_actions) {
   sim::validate_observation_config(observation_);
+  validate_goal_action_config(goal_actions_);
+  if (observation_.goal_channels != (goal_actions_.enabled() ? kGoalActions : 0)) {
+    throw std::invalid_argument(fmt::format("Policy: observation goal_channels = {} do not fit {}",
+                                            observation_.goal_channels,
+                                            goal_actions_.enabled() ? "goal actions (8)" : "move actions (0)"));
+  }
   if (!(hint_weight >= 0.0F && std::isfinite(hint_weight)))
     throw std::invalid_argument(fmt::format("Policy: hint weight {} must be finite and >= 0", hint_weight));
   const models::ActorCriticConfig& c = model_->config();

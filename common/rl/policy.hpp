@@ -17,6 +17,7 @@
 
 #include "common/models/actor_critic.hpp"
 #include "common/nn/rng.hpp"
+#include "common/rl/goal_actions.hpp"
 #include "common/rl/vec_env.hpp"
 #include "common/sim/observation.hpp"
 
@@ -24,13 +25,16 @@ namespace surveyor::rl {
 
 inline constexpr int kNumActions = 8;                // the simulator's 8 moves
 inline constexpr int kNetOutputs = kNumActions + 1;  // the network emits 8 logits, then the value
+static_assert(kGoalActions == kNumActions, "goal actions reuse the 8 outputs of the move policy");
 
 class Policy {
  public:
   // The model must take observation.output x observation.output x observation.channels() images and emit 8 logits +
   // value; throws std::invalid_argument otherwise, or for a negative or non-finite hint_weight.
+  // `goal_actions`: what the actions mean (moves, or ranked goals: common/rl/goal_actions.hpp), for whoever
+  // carries them out (learner::PolicyPlanner); the observation then has the goal channels.
   Policy(std::unique_ptr<models::ActorCritic> model, const sim::ObservationConfig& observation,
-         float hint_weight = 0.0F);
+         float hint_weight = 0.0F, const GoalActionConfig& goal_actions = {});
 
   [[nodiscard]] const sim::ObservationConfig& observation() const { return observation_; }
   [[nodiscard]] models::ActorCritic& model() { return *model_; }
@@ -39,6 +43,7 @@ class Policy {
   [[nodiscard]] const nn::ParameterStore& parameters() const { return model_->parameters(); }
   [[nodiscard]] float hint_weight() const { return hint_weight_; }
   [[nodiscard]] bool uses_hints() const { return hint_weight_ > 0.0F; }
+  [[nodiscard]] const GoalActionConfig& goal_actions() const { return goal_actions_; }
 
   // [batch * 9] outputs for `batch` observations of observation().bytes() bytes each, the prior added when
   // the policy uses hints (`hints`: [batch] moves 0..7 or kNoHint; required then, ignored otherwise).
@@ -69,6 +74,7 @@ class Policy {
   std::unique_ptr<models::ActorCritic> model_;
   sim::ObservationConfig observation_;
   float hint_weight_ = 0.0F;
+  GoalActionConfig goal_actions_;
   std::vector<float> biased_;  // network outputs with the prior added
 };
 

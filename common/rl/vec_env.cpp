@@ -33,6 +33,20 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
   scratch_.assign(static_cast<std::size_t>(config.threads),
                   std::vector<std::uint8_t>(config.observation.scratch_bytes()));
   results_.resize(n);
+  validate_goal_action_config(config.goal_actions);
+  const int goal_channels = config.goal_actions.enabled() ? kGoalActions : 0;
+  if (config.observation.goal_channels != goal_channels) {
+    throw std::invalid_argument(fmt::format("VecEnv: observation goal_channels = {} must be {} {} goal actions",
+                                            config.observation.goal_channels, goal_channels,
+                                            config.goal_actions.enabled() ? "with" : "without"));
+  }
+  if (config.goal_actions.enabled()) {
+    if (config.hint_planner)
+      throw std::invalid_argument(
+          "VecEnv: goal actions take no hint planner (the hint is action 0, the planner's goal)");
+    for (std::size_t i = 0; i < n; ++i) goals_.push_back(std::make_unique<GoalActions>(config.goal_actions));
+    hints_.assign(n, kNoHint);
+  }
   if (config.hint_planner) {
     for (std::size_t i = 0; i < n; ++i) hinters_.push_back(config.hint_planner());
     hints_.assign(n, kNoHint);
@@ -171,11 +185,45 @@ void VecEnv::start_episode(int i, std::size_t map_index, int start_cell) {
 }
 
 void VecEnv::encode(int i, int worker) {
+  const auto k = static_cast<std::size_t>(i);
   const auto size = static_cast<std::size_t>(observation_size());
-  const sim::MappingEnv& env = *envs_[static_cast<std::size_t>(i)];
+  const sim::MappingEnv& env = *envs_[k];
+  std::span<const std::vector<int>> paths;
+  if (!goals_.empty()) {
+    GoalActions& g = *goals_[k];
+    g.decide({env.knowledge(), env.agent(), env.rays()});
+    paths = g.goal_paths();
+    hints_[k] = g.has_goals() ? 0 : kNoHint;
+  }
   sim::encode_observation(env.knowledge(), env.agent(), config_.observation,
-                          std::span(observations_).subspan(static_cast<std::size_t>(i) * size, size),
-                          scratch_[static_cast<std::size_t>(worker)]);
+                          std::span(observations_).subspan(k * size, size), scratch_[static_cast<std::size_t>(worker)],
+                          paths);
+}
+
+sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
+  sim::MappingEnv& env = *envs_[i];
+  GoalActions& g = *goals_[i];
+  g.begin(action);
+  sim::StepResult total;
+  bool moved = false;
+  while (std::optional<int> move = g.next_move({env.knowledge(), env.agent(), env.rays()})) {
+    const sim::StepResult r = env.step(*move);
+    episodes_[i].actions.push_back(static_cast<std::uint8_t>(*move));
+    total.reward += r.reward;
+    total.newly_exposed += r.newly_exposed;
+    total.collided = total.collided || r.collided;
+    total.done = r.done;
+    total.success = r.success;
+    moved = true;
+    if (r.done) break;
+  }
+  if (!moved) {
+    // No goal: nothing reachable is left to expose, so no decision can help; a move (refused if it meets a
+    // wall) lets the episode run to its step limit as a planner's would.
+    total = env.step(0);
+    episodes_[i].actions.push_back(0);
+  }
+  return total;
 }
 
 void VecEnv::hint(int i) {
@@ -197,7 +245,7 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
   // thread count.
   pool_->parallel_for(static_cast<int>(n), [&](int task, int worker) {
     const auto i = static_cast<std::size_t>(task);
-    results_[i] = envs_[i]->step(actions[i]);
+    results_[i] = goals_.empty() ? envs_[i]->step(actions[i]) : step_goal(i, actions[i]);
     if (!results_[i].done) {
       encode(task, worker);
       hint(task);
@@ -205,7 +253,7 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
   });
   for (std::size_t i = 0; i < n; ++i) {
     const sim::StepResult& r = results_[i];
-    episodes_[i].actions.push_back(static_cast<std::uint8_t>(actions[i]));
+    if (goals_.empty()) episodes_[i].actions.push_back(static_cast<std::uint8_t>(actions[i]));
     rewards[i] = r.reward;
     dones[i] = r.done ? 1.0F : 0.0F;
     returns_[i] += r.reward;

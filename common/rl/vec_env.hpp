@@ -14,6 +14,7 @@
 #include "common/grid/map.hpp"
 #include "common/nn/thread_pool.hpp"
 #include "common/planning/planner.hpp"
+#include "common/rl/goal_actions.hpp"
 #include "common/sim/mapping_env.hpp"
 #include "common/sim/observation.hpp"
 
@@ -49,6 +50,11 @@ struct VecEnvConfig {
   EndgameStarts endgame;               // off by default
   HintPlannerFactory hint_planner;     // empty = no hints
   int threads = 1;                     // threads stepping the envs (results do not depend on it)
+  // The goal action space (common/rl/goal_actions.hpp): actions are the frontier planner's 8 ranked goals,
+  // one step() carries each env's decision out (several moves, rewards summed), the observation needs
+  // observation.goal_channels = 8, and the hint of every observation is action 0 (the planner's own goal),
+  // so the action prior works as with moves; no hint_planner then.
+  GoalActionConfig goal_actions;
 };
 
 // What happened in one finished episode.
@@ -63,7 +69,7 @@ struct EpisodeStats {
 struct EnvSnapshot {
   int map_index = 0;                  // into the VecEnv's maps
   int start_cell = 0;                 // y * width + x
-  std::vector<std::uint8_t> actions;  // taken since the episode began, 0..7 (an end-game start's teacher moves first)
+  std::vector<std::uint8_t> actions;  // moves since the episode began, 0..7 (an end-game start's teacher moves first)
   bool endgame = false;               // began as an end-game start (EndgameStarts): no stats when it ends
 };
 
@@ -88,7 +94,8 @@ class VecEnv {
 
   // Steps every env with its action; writes rewards and done flags ([num_envs] each). Finished envs are
   // reset at once (their observation is the new episode's first one) and their stats appended to
-  // `finished`.
+  // `finished`. With goal actions, one step is one decision per env: the moves to its goal, their rewards
+  // summed (EpisodeStats::length still counts moves).
   void step(std::span<const int> actions, std::span<float> rewards, std::span<float> dones,
             std::vector<EpisodeStats>& finished);
 
@@ -108,7 +115,10 @@ class VecEnv {
   const std::vector<std::uint8_t>& teacher_moves(std::size_t map_index);
   double next_unit();
   void start_episode(int i, std::size_t map_index, int start_cell);
+  // The observation (and with goal actions, the decision's goals and hint) of env i's current state.
   void encode(int i, int worker = 0);
+  // Carries out env i's goal action; returns the decision's summed result.
+  sim::StepResult step_goal(std::size_t i, int action);
   void hint(int i);
   std::uint64_t next_random();
 
@@ -120,6 +130,7 @@ class VecEnv {
   std::vector<std::uint8_t> observations_;
   std::vector<std::vector<std::uint8_t>> scratch_;  // per stepping thread
   std::vector<std::unique_ptr<planning::Planner>> hinters_;
+  std::vector<std::unique_ptr<GoalActions>> goals_;  // per env, with goal actions
   std::vector<std::uint8_t> hints_;
   std::unique_ptr<nn::ThreadPool> pool_;
   std::vector<sim::StepResult> results_;

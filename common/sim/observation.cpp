@@ -93,6 +93,10 @@ void validate_observation_config(const ObservationConfig& config) {
         "observation config: global_window = {} must be 0 (off) or an even multiple of output = {} up to 1024",
         config.global_window, config.output));
   }
+  if (config.goal_channels < 0 || config.goal_channels > ObservationConfig::kMaxGoalChannels) {
+    throw std::invalid_argument(fmt::format("observation config: goal_channels = {} must be in 0..{}",
+                                            config.goal_channels, ObservationConfig::kMaxGoalChannels));
+  }
 }
 
 Pooling parse_pooling(std::string_view name) {
@@ -126,33 +130,74 @@ void encode_channel(const KnowledgeMap& knowledge, Cell agent, int window, int o
 
 std::size_t ObservationConfig::scratch_bytes() const {
   const auto side = static_cast<std::size_t>(std::max(window, global_window));
-  const std::size_t planes = global_window > 0 ? 2 * static_cast<std::size_t>(pixels()) : 0;
+  const std::size_t planes =
+      global_window > 0 || goal_channels > 0 ? static_cast<std::size_t>(map_channels() * pixels()) : 0;
   return side * side + planes;
 }
 
+namespace {
+
+// Draws each path into its goal channel of the interleaved image `out` (channels c, the goal channels
+// from `first`), in the crop of side `window` around the agent pooled by window / output.
+void draw_goal_paths(const KnowledgeMap& knowledge, Cell agent, int window, int output, int channels, int first,
+                     std::span<const std::vector<int>> goal_paths, std::uint8_t* out) {
+  constexpr std::uint8_t kPathValue = kObstacleValue;  // on the map's scale (obs_scale makes it 1)
+  constexpr std::uint8_t kGoalValue = 2 * kObstacleValue;
+  const int factor = window / output;
+  const int x0 = agent.x - window / 2;
+  const int y0 = agent.y - window / 2;
+  const int w = knowledge.width();
+  for (std::size_t g = 0; g < goal_paths.size(); ++g) {
+    const std::vector<int>& path = goal_paths[g];
+    for (std::size_t j = 0; j < path.size(); ++j) {
+      const int cx = path[j] % w - x0;
+      const int cy = path[j] / w - y0;
+      if (cx < 0 || cy < 0 || cx >= window || cy >= window) continue;
+      std::uint8_t& px = out[static_cast<std::size_t>(((cy / factor) * output + cx / factor) * channels + first) + g];
+      px = std::max(px, j + 1 == path.size() ? kGoalValue : kPathValue);
+    }
+  }
+}
+
+}  // namespace
+
 void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
-                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch) {
+                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch,
+                        std::span<const std::vector<int>> goal_paths) {
   if (out.size() != static_cast<std::size_t>(config.bytes())) {
     throw std::invalid_argument(
         fmt::format("encode_observation: out has {} bytes, expected {}", out.size(), config.bytes()));
   }
-  const bool pooled = config.factor() > 1 || config.global_window > 0;
+  if (goal_paths.size() > static_cast<std::size_t>(config.goal_channels)) {
+    throw std::invalid_argument(
+        fmt::format("encode_observation: {} goal paths for {} goal channels", goal_paths.size(), config.goal_channels));
+  }
+  const bool pooled = config.factor() > 1 || config.global_window > 0 || config.goal_channels > 0;
   if (pooled && scratch.size() < config.scratch_bytes()) {
     throw std::invalid_argument(
         fmt::format("encode_observation: scratch has {} bytes, expected {}", scratch.size(), config.scratch_bytes()));
   }
-  if (config.global_window == 0) {
+  if (config.global_window == 0 && config.goal_channels == 0) {
     encode_channel(knowledge, agent, config.window, config.output, config.pooling, out.data(), scratch.data());
     return;
   }
   const auto n = static_cast<std::size_t>(config.pixels());
-  std::uint8_t* local = scratch.data() + (scratch.size() - 2 * n);
+  const int maps = config.map_channels();
+  std::uint8_t* local = scratch.data() + (scratch.size() - static_cast<std::size_t>(maps) * n);
   std::uint8_t* global = local + n;
   encode_channel(knowledge, agent, config.window, config.output, config.pooling, local, scratch.data());
-  encode_channel(knowledge, agent, config.global_window, config.output, config.global_pooling, global, scratch.data());
+  if (maps == 2)
+    encode_channel(knowledge, agent, config.global_window, config.output, config.global_pooling, global,
+                   scratch.data());
+  const auto c = static_cast<std::size_t>(config.channels());
+  if (config.goal_channels > 0) std::fill(out.begin(), out.end(), std::uint8_t{0});
   for (std::size_t p = 0; p < n; ++p) {
-    out[2 * p] = local[p];
-    out[2 * p + 1] = global[p];
+    out[c * p] = local[p];
+    if (maps == 2) out[c * p + 1] = global[p];
+  }
+  if (config.goal_channels > 0) {
+    const int view = maps == 2 ? config.global_window : config.window;
+    draw_goal_paths(knowledge, agent, view, config.output, config.channels(), maps, goal_paths, out.data());
   }
 }
 

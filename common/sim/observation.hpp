@@ -18,10 +18,16 @@
 // unknown), so a fine local crop and a view of the whole building reach the network together. The image is
 // then [output][output][2], interleaved (the network's HWC layout): byte 2 * p is the local view of pixel p,
 // byte 2 * p + 1 its global view.
+//
+// Optional goal channels (goal_channels K > 0, the goal action space of rl::GoalActions): K more channels,
+// channel base + k showing the path to the k-th ranked goal (path cells 30, the goal cell 60, everything
+// else 0), drawn in the geometry of the widest view (the global crop when there is one) and max-pooled, so a
+// path is never thinner than one pixel. The image is then [output][output][base + K], interleaved.
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "common/grid/map.hpp"
 #include "common/sim/knowledge.hpp"
@@ -36,10 +42,14 @@ struct ObservationConfig {
   Pooling pooling = Pooling::kMax;
   int global_window = 0;  // side of the second, global channel's crop (0: one channel only)
   Pooling global_pooling = Pooling::kMean;
+  int goal_channels = 0;  // paths to the ranked goals, one channel each (0: none; at most kMaxGoalChannels)
+
+  static constexpr int kMaxGoalChannels = 8;
 
   [[nodiscard]] int factor() const { return window / output; }
   [[nodiscard]] int pixels() const { return output * output; }
-  [[nodiscard]] int channels() const { return global_window > 0 ? 2 : 1; }
+  [[nodiscard]] int map_channels() const { return global_window > 0 ? 2 : 1; }
+  [[nodiscard]] int channels() const { return map_channels() + goal_channels; }
   // Bytes of one encoded observation: pixels() * channels().
   [[nodiscard]] int bytes() const { return pixels() * channels(); }
   // Bytes of the caller-owned scratch encode_observation needs.
@@ -52,8 +62,11 @@ void validate_observation_config(const ObservationConfig& config);
 [[nodiscard]] std::string_view pooling_name(Pooling pooling);
 
 // Writes the [output][output][channels()] row-major image into `out` (bytes() bytes). `scratch` must hold
-// scratch_bytes() bytes; it is caller-owned so a vector of envs allocates once.
+// scratch_bytes() bytes; it is caller-owned so a vector of envs allocates once. `goal_paths` (cell indices
+// y * width + x, the goal last) fill the goal channels in order: at most goal_channels paths (throws
+// std::invalid_argument for more), channels without a path stay 0.
 void encode_observation(const KnowledgeMap& knowledge, Cell agent, const ObservationConfig& config,
-                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch);
+                        std::span<std::uint8_t> out, std::span<std::uint8_t> scratch,
+                        std::span<const std::vector<int>> goal_paths = {});
 
 }  // namespace surveyor::sim

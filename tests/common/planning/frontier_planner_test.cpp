@@ -350,6 +350,47 @@ TEST(FrontierPlanner, GivesUpOnlyWhenNothingReachableIsUnknown) {
   EXPECT_LT(e.steps, 10);
 }
 
+// ranked_goals: the goal act() would choose (from the same state, with no previous goal) comes first, then
+// distinct reachable cells that would each expose something, at most `count`; none once nothing is left.
+TEST(FrontierPlanner, RankedGoalsStartWithTheGoalActChoosesAndHoldDistinctUsefulCells) {
+  const Map map = rooms_map(3);
+  sim::EnvConfig c;
+  c.target_exposure = 1.0;
+  sim::MappingEnv env(c);
+  env.reset(map);
+  FrontierPlanner driver(FrontierConfig{});
+  FrontierPlanner ranker(FrontierConfig{});
+  int checked = 0;
+  for (int t = 0; t < 120 && !env.done(); ++t) {
+    const PlannerInput in{env.knowledge(), env.agent(), env.rays()};
+    FrontierPlanner fresh(FrontierConfig{});
+    const std::optional<int> fresh_move = fresh.act(in);
+    const std::vector<int> goals = ranker.ranked_goals(in, 8);
+    if (!fresh_move) {
+      EXPECT_TRUE(goals.empty());
+      break;
+    }
+    ASSERT_FALSE(goals.empty()) << "step " << t;
+    EXPECT_LE(goals.size(), 8U);
+    EXPECT_EQ(goals[0], fresh.last_goal()) << "step " << t;
+    for (std::size_t a = 0; a < goals.size(); ++a) {
+      EXPECT_GT(ranker.utility(in, goals[a]), 0) << "step " << t << " goal " << a;
+      EXPECT_NE(goals[a], env.agent().y * map.width + env.agent().x);
+      for (std::size_t b = a + 1; b < goals.size(); ++b) EXPECT_NE(goals[a], goals[b]);
+    }
+    EXPECT_EQ(ranker.ranked_goals(in, 3),
+              std::vector<int>(goals.begin(), goals.begin() + std::min<std::ptrdiff_t>(3, std::ssize(goals))));
+    checked += goals.size() == 8 ? 1 : 0;
+    (void)env.step(*driver.act(in));
+  }
+  EXPECT_GT(checked, 10);  // most states had a full list of 8
+  // Nothing reachable left: a one-room map, fully seen from its start.
+  const Map tiny = testing::map_from_ascii({"     ", " S.. ", "     "});
+  sim::MappingEnv small(c);
+  small.reset(tiny);
+  EXPECT_TRUE(ranker.ranked_goals({small.knowledge(), small.agent(), small.rays()}, 8).empty());
+}
+
 TEST(FrontierPlanner, UtilityCountsUnknownCellsOnceTreatingUnknownAsOpen) {
   const Map map = testing::empty_room(5, 1);  // a 5-cell corridor
   sim::EnvConfig c;

@@ -116,5 +116,57 @@ TEST(Observation, RejectsABadGlobalWindowAndAShortScratch) {
   EXPECT_THROW(encode_observation(env.knowledge(), env.agent(), oc, out, scratch), std::invalid_argument);
 }
 
+// Goal channels: after the map channels, one per path, the path's cells at the wall value and its goal at
+// twice that, in the widest view's geometry (here the 32-cell global crop pooled 4x: 4 cells per pixel).
+TEST(Observation, GoalChannelsDrawEachPathInItsOwnChannel) {
+  const Map map = testing::map_from_ascii({"          ", " S..#...  ", " .#....#. ", " ...#.... ", "          "});
+  MappingEnv env(never_done());
+  env.reset(map);
+  ObservationConfig both{8, 8, Pooling::kMax};
+  both.global_window = 32;
+  ObservationConfig goals = both;
+  goals.goal_channels = 3;
+  ASSERT_EQ(goals.channels(), 5);
+  std::vector<std::uint8_t> maps_only(static_cast<std::size_t>(both.bytes())),
+      image(static_cast<std::size_t>(goals.bytes()));
+  std::vector<std::uint8_t> scratch(goals.scratch_bytes());
+  encode_observation(env.knowledge(), env.agent(), both, maps_only, scratch);
+  const int w = map.width;
+  // Agent at (1, 1): the global crop's top-left cell is (-15, -15), so cell (x, y) is pixel ((x + 15) / 4, (y + 15) /
+  // 4).
+  const std::vector<std::vector<int>> paths{{1 * w + 2, 1 * w + 3}, {2 * w + 1, 3 * w + 1, 3 * w + 2}};
+  encode_observation(env.knowledge(), env.agent(), goals, image, scratch, paths);
+  auto at = [&](int px, int py, int channel) { return image[static_cast<std::size_t>((py * 8 + px) * 5 + channel)]; };
+  for (int p = 0; p < 64; ++p) {  // the map channels are those of the image without goals
+    EXPECT_EQ(image[static_cast<std::size_t>(5 * p)], maps_only[static_cast<std::size_t>(2 * p)]) << p;
+    EXPECT_EQ(image[static_cast<std::size_t>(5 * p + 1)], maps_only[static_cast<std::size_t>(2 * p + 1)]) << p;
+  }
+  // Path 0 ends at (3, 1): pixel (4, 4), which also holds its first cell (2, 1): the goal value wins.
+  EXPECT_EQ(at(4, 4, 2), 2 * kObstacleValue);
+  // Path 1: (1, 2) and (1, 3) are pixel (4, 4) with the goal (2, 3) there too.
+  EXPECT_EQ(at(4, 4, 3), 2 * kObstacleValue);
+  EXPECT_EQ(at(4, 4, 4), 0);  // no third path: the channel stays empty
+  int lit = 0;
+  for (int p = 0; p < 64; ++p) lit += image[static_cast<std::size_t>(5 * p + 2)] != 0 ? 1 : 0;
+  EXPECT_EQ(lit, 1);
+  // A path cell away from its goal is drawn at the wall value: (2, 1) seen in an 8-cell crop with no pooling.
+  ObservationConfig fine{8, 8, Pooling::kMax};
+  fine.goal_channels = 1;
+  std::vector<std::uint8_t> small(static_cast<std::size_t>(fine.bytes())), small_scratch(fine.scratch_bytes());
+  const std::vector<std::vector<int>> one{{1 * w + 2, 1 * w + 3}};
+  encode_observation(env.knowledge(), env.agent(), fine, small, small_scratch, one);
+  EXPECT_EQ(small[static_cast<std::size_t>((4 * 8 + 5) * 2 + 1)], kObstacleValue);      // cell (2, 1): pixel (5, 4)
+  EXPECT_EQ(small[static_cast<std::size_t>((4 * 8 + 6) * 2 + 1)], 2 * kObstacleValue);  // the goal (3, 1)
+  EXPECT_EQ(small[static_cast<std::size_t>((4 * 8 + 4) * 2)], kAgentValue);
+  // More paths than goal channels, and a goal channel count out of range, are refused.
+  const std::vector<std::vector<int>> two{{1 * w + 2}, {1 * w + 3}};
+  EXPECT_THROW(encode_observation(env.knowledge(), env.agent(), fine, small, small_scratch, two),
+               std::invalid_argument);
+  fine.goal_channels = 9;
+  EXPECT_THROW(validate_observation_config(fine), std::invalid_argument);
+  fine.goal_channels = -1;
+  EXPECT_THROW(validate_observation_config(fine), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace surveyor::sim

@@ -1,0 +1,72 @@
+#pragma once
+// The goal action space (optional, PpoConfig::goal_max_moves): the policy's 8 actions are not moves but the
+// frontier planner's 8 best goals at this state (common/planning/frontier_planner.hpp, ranked_goals: action
+// 0 is the goal the planner itself would head for). The agent then walks a shortest path to the chosen
+// goal, re-planned every move on the growing map, until it stands on it, the goal would expose nothing
+// more, or `max_moves` moves were made; then the policy decides again. Action 0 also ends as soon as the
+// planner's best goal changes (it means "follow the planner"), so a policy that always takes it moves
+// exactly as the planner re-planning every move does, while a goal of rank 1-7 is carried out to the end
+// (measured: committing to the planner's goal for up to 4-16 moves cost 2-3% more steps on the d1 tuning
+// maps, docs/RESULTS.md). An action whose rank has no goal (fewer than 8 candidates) means the best goal.
+//
+// Why: with moves as actions, PPO on top of the planner (the action prior) has to leave the planner's path
+// for several moves in a row to change where the agent goes, and each move back towards the planner's goal
+// undoes it; one goal decision covers a whole leg (several moves), so an episode is tens of decisions
+// instead of hundreds of moves and a different choice is carried out. The observation shows the goals: one
+// image channel per rank with the path to that goal (sim::ObservationConfig::goal_channels).
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "common/planning/frontier_planner.hpp"
+#include "common/planning/grid_search.hpp"
+#include "common/planning/planner.hpp"
+
+namespace surveyor::rl {
+
+inline constexpr int kGoalActions = 8;  // the policy's 8 outputs: goals of rank 0..7
+
+struct GoalActionConfig {
+  int max_moves = 0;  // 0: off (actions are moves); > 0: goal actions, at most this many moves per decision
+
+  [[nodiscard]] bool enabled() const { return max_moves > 0; }
+};
+
+// Throws std::invalid_argument for a max_moves outside 0..400.
+void validate_goal_action_config(const GoalActionConfig& config);
+
+// One agent's goal decisions. Not thread-safe; one per environment.
+class GoalActions {
+ public:
+  explicit GoalActions(const GoalActionConfig& config);
+
+  // Forgets the running decision (a new episode).
+  void begin_episode() {
+    goals_.clear();
+    goal_ = -1;
+  }
+  // Ranks the goals at this state (a decision point). The ranking depends on the state alone.
+  void decide(const planning::PlannerInput& input);
+  // False when nothing reachable is left to expose (no goal): then there is nothing to decide.
+  [[nodiscard]] bool has_goals() const { return !goals_.empty(); }
+  [[nodiscard]] const std::vector<int>& goals() const { return goals_; }
+  // Per ranked goal, the shortest path from the agent (excluded) to the goal (last): the goal channels.
+  [[nodiscard]] std::span<const std::vector<int>> goal_paths() const { return paths_; }
+  // Carries out `action` (0..7; throws std::invalid_argument otherwise) from the last decision.
+  void begin(int action);
+  // The next move towards the chosen goal, or nullopt once the decision is carried out (on the goal, the
+  // goal would expose nothing more, max_moves made) or when there was no goal.
+  [[nodiscard]] std::optional<int> next_move(const planning::PlannerInput& input);
+
+ private:
+  GoalActionConfig config_;
+  planning::FrontierPlanner ranker_;
+  planning::DistanceField field_;
+  std::vector<int> goals_;
+  std::vector<std::vector<int>> paths_;
+  int goal_ = -1;
+  bool following_ = false;  // the goal is the planner's best: the decision ends when that changes
+  int moves_ = 0;
+};
+
+}  // namespace surveyor::rl

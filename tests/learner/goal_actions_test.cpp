@@ -1,0 +1,231 @@
+// The goal action space (PpoConfig::goal_max_moves, common/rl/goal_actions.hpp): an action is one of the
+// frontier planner's ranked goals, one VecEnv step carries it out as moves, the state is replayed on
+// restore, the prior sits on action 0, and an untrained policy with the prior plans as the frontier planner.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "common/maps/generate.hpp"
+#include "common/planning/episode.hpp"
+#include "common/planning/frontier_planner.hpp"
+#include "common/rl/goal_actions.hpp"
+#include "common/rl/rollout_worker.hpp"
+#include "learner/checkpoint.hpp"
+#include "learner/policy_planner.hpp"
+#include "tests/learner/ppo_test_support.hpp"
+#include "tests/support/test_maps.hpp"
+
+namespace surveyor::learner {
+namespace {
+
+PpoConfig goal_config(int max_moves, float prior) {
+  PpoConfig c;
+  c.obs_window = 64;
+  c.obs_output = 64;
+  c.num_envs = 3;
+  c.num_steps = 8;
+  c.threads = 1;
+  c.seed = 5;
+  c.frontier_prior = prior;
+  c.goal_max_moves = max_moves;
+  return c;
+}
+
+std::vector<Map> d1_maps(int n) { return maps::generate_map_set(maps::MapKind::kD1, n, 100).maps; }
+
+TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
+  const Map map = d1_maps(1)[0];
+  sim::EnvConfig ec;
+  ec.target_exposure = 1.0;
+  sim::MappingEnv env(ec);
+  env.reset(map);
+  rl::GoalActions goals(rl::GoalActionConfig{50});
+  const planning::PlannerInput in{env.knowledge(), env.agent(), env.rays()};
+  goals.decide(in);
+  ASSERT_GE(goals.goals().size(), 2U);
+  ASSERT_EQ(goals.goal_paths().size(), goals.goals().size());
+  EXPECT_EQ(goals.goal_paths()[1].back(), goals.goals()[1]);  // each path ends at its goal
+  goals.begin(1);
+  int moves = 0;
+  while (std::optional<int> m = goals.next_move({env.knowledge(), env.agent(), env.rays()})) {
+    EXPECT_FALSE(env.step(*m).collided);
+    ASSERT_LT(++moves, 60);
+  }
+  // Ended on the goal, or early because the goal would expose nothing more from there.
+  const int at = env.agent().y * map.width + env.agent().x;
+  planning::FrontierPlanner probe(planning::FrontierConfig{});
+  EXPECT_TRUE(at == goals.goals()[1] ||
+              probe.utility({env.knowledge(), env.agent(), env.rays()}, goals.goals()[1]) == 0);
+  EXPECT_GE(moves, 1);
+  // At most max_moves moves per decision.
+  rl::GoalActions short_walks(rl::GoalActionConfig{2});
+  sim::MappingEnv env2(ec);
+  env2.reset(map);
+  short_walks.decide({env2.knowledge(), env2.agent(), env2.rays()});
+  short_walks.begin(0);
+  int n = 0;
+  while (std::optional<int> m = short_walks.next_move({env2.knowledge(), env2.agent(), env2.rays()})) {
+    (void)env2.step(*m);
+    ++n;
+  }
+  EXPECT_LE(n, 2);
+  EXPECT_THROW(short_walks.begin(8), std::invalid_argument);
+  EXPECT_THROW(short_walks.begin(-1), std::invalid_argument);
+  EXPECT_THROW(rl::GoalActions(rl::GoalActionConfig{-1}), std::invalid_argument);
+}
+
+// A rank with no goal (fewer than 8 candidates) means the best goal.
+TEST(GoalActions, AMissingRankMeansTheBestGoal) {
+  const Map map = testing::map_from_ascii({"        ", " S..... ", "        "});
+  sim::EnvConfig ec;
+  ec.target_exposure = 1.0;
+  ec.sensor = sim::SensorConfig{16, 2};
+  sim::MappingEnv a(ec), b(ec);
+  a.reset(map);
+  b.reset(map);
+  rl::GoalActions ga(rl::GoalActionConfig{10}), gb(rl::GoalActionConfig{10});
+  ga.decide({a.knowledge(), a.agent(), a.rays()});
+  gb.decide({b.knowledge(), b.agent(), b.rays()});
+  ASSERT_GE(ga.goals().size(), 1U);
+  ASSERT_LT(ga.goals().size(), 8U);
+  ga.begin(7);
+  gb.begin(0);
+  EXPECT_EQ(ga.next_move({a.knowledge(), a.agent(), a.rays()}), gb.next_move({b.knowledge(), b.agent(), b.rays()}));
+}
+
+// One step of a goal-action VecEnv is the decision's moves: the snapshot holds them, and replaying them on
+// a plain env gives the step's reward as their sum. Hints are action 0 (the planner's goal).
+TEST(GoalActions, AVecEnvStepIsTheDecisionsMovesWithTheirRewardsSummed) {
+  const std::vector<Map> maps = d1_maps(2);
+  const PpoConfig c = goal_config(6, 5.0F);
+  const rl::VecEnvConfig vc = vec_env_config(c, 3, 4);
+  rl::VecEnv envs(vc, maps);
+  ASSERT_EQ(envs.observation_size(), 64 * 64 * 9);
+  EXPECT_TRUE(std::ranges::all_of(envs.hints(), [](std::uint8_t h) { return h == 0; }));
+  const rl::VecEnvSnapshot before = envs.snapshot();
+  const std::vector<int> actions{0, 3, 7};
+  std::vector<float> rewards(3), dones(3);
+  std::vector<rl::EpisodeStats> finished;
+  envs.step(actions, rewards, dones, finished);
+  const rl::VecEnvSnapshot after = envs.snapshot();
+  int longer = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const rl::EnvSnapshot& e = after.envs[i];
+    ASSERT_EQ(e.map_index, before.envs[i].map_index);
+    ASSERT_GE(e.actions.size(), 1U);
+    ASSERT_LE(e.actions.size(), 6U);
+    longer += e.actions.size() > 1 ? 1 : 0;
+    const Map& map = maps[static_cast<std::size_t>(e.map_index)];
+    sim::MappingEnv replay(vc.env);
+    replay.reset(map, Cell{e.start_cell % map.width, e.start_cell / map.width});
+    float sum = 0.0F;
+    for (const std::uint8_t m : e.actions) sum += replay.step(m).reward;
+    EXPECT_FLOAT_EQ(rewards[i], sum) << "env " << i;
+  }
+  EXPECT_GE(longer, 1);
+}
+
+TEST(GoalActions, RestoreAndThreadsGiveTheSameDecisions) {
+  const std::vector<Map> maps = d1_maps(2);
+  PpoConfig c = goal_config(5, 5.0F);
+  c.target_exposure = 0.6;  // short episodes, so resets happen on the way
+  c.env_threads = 2;
+  rl::VecEnv two(vec_env_config(c, 3, 9), maps);
+  c.env_threads = 1;
+  rl::VecEnv one(vec_env_config(c, 3, 9), maps);
+  std::vector<int> actions(3);
+  std::vector<float> ra(3), rb(3), da(3), db(3);
+  std::vector<rl::EpisodeStats> fa, fb;
+  auto step_both = [&](int t, rl::VecEnv& a, rl::VecEnv& b) {
+    for (int i = 0; i < 3; ++i) actions[static_cast<std::size_t>(i)] = (t * 5 + i * 3) % 8;
+    a.step(actions, ra, da, fa);
+    b.step(actions, rb, db, fb);
+    return ra == rb && da == db;
+  };
+  auto same = [](const rl::VecEnv& a, const rl::VecEnv& b) {
+    return std::ranges::equal(a.hints(), b.hints()) && std::ranges::equal(a.observations(), b.observations());
+  };
+  for (int t = 0; t < 40; ++t) {
+    ASSERT_TRUE(step_both(t, two, one)) << "step " << t;
+    ASSERT_TRUE(same(two, one)) << "step " << t;
+  }
+  EXPECT_FALSE(fa.empty());  // an episode ended and a new one began on the way
+  rl::VecEnv restored(vec_env_config(c, 3, 9), maps);
+  restored.restore(one.snapshot());
+  EXPECT_TRUE(same(restored, one));
+  for (int t = 40; t < 70; ++t) {
+    ASSERT_TRUE(step_both(t, restored, one)) << "step " << t;
+    ASSERT_TRUE(same(restored, one)) << "step " << t;
+  }
+}
+
+// Untrained, greedy and with the prior, a goal policy always takes action 0, "follow the planner", which
+// ends whenever the planner's best goal changes: it moves as a frontier planner re-planning every move does,
+// whatever max_moves is (the reference forgets its previous goal every move, as the ranking does).
+TEST(GoalActions, AnUntrainedGreedyPolicyWithThePriorPlansAsTheFrontierPlanner) {
+  class ResetEveryMove final : public planning::Planner {
+   public:
+    [[nodiscard]] std::string name() const override { return "frontier, reset every move"; }
+    std::optional<int> act(const planning::PlannerInput& input) override {
+      planner_.reset();
+      return planner_.act(input);
+    }
+
+   private:
+    planning::FrontierPlanner planner_{planning::FrontierConfig{}};
+  };
+  const std::vector<Map> maps = d1_maps(2);
+  sim::EnvConfig env;
+  env.target_exposure = 0.98;
+  ResetEveryMove frontier;
+  for (const int max_moves : {1, 16}) {
+    PolicyPlanner ppo(make_policy(goal_config(max_moves, 5.0F), 1), PolicyPlannerOptions{});
+    for (const Map& map : maps) {
+      const planning::EpisodeRecord a = planning::run_episode(ppo, map, env);
+      const planning::EpisodeRecord b = planning::run_episode(frontier, map, env);
+      EXPECT_EQ(a.path, b.path) << map.name << ", max_moves " << max_moves;
+      EXPECT_TRUE(a.success);
+    }
+    EXPECT_NE(ppo.name().find(fmt::format("goal actions (<= {} moves each)", max_moves)), std::string::npos)
+        << ppo.name();
+  }
+}
+
+TEST(GoalActions, MismatchedSettingsAreRefusedWithTheirNames) {
+  PpoConfig c = goal_config(8, 0.0F);
+  c.goal_max_moves = -1;
+  EXPECT_NE(testing::validation_message(c).find("'goal_max_moves' = -1 is outside 0..max_steps"), std::string::npos)
+      << testing::validation_message(c);
+  c.goal_max_moves = 401;
+  EXPECT_NE(testing::validation_message(c).find("'goal_max_moves' = 401"), std::string::npos);
+  c.goal_max_moves = 8;
+  EXPECT_EQ(testing::validation_message(c), "accepted");
+  const std::vector<Map> maps{testing::empty_room(20, 14)};
+  rl::VecEnvConfig v = vec_env_config(c, 2, 1);
+  v.observation.goal_channels = 0;
+  try {
+    rl::VecEnv envs(v, maps);
+    ADD_FAILURE() << "goal actions without goal channels were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goal_channels = 0 must be 8 with goal actions"), std::string::npos)
+        << e.what();
+  }
+  v = vec_env_config(c, 2, 1);
+  v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}); };
+  EXPECT_THROW(rl::VecEnv(v, maps), std::invalid_argument);
+  // A policy whose image has goal channels but whose actions are moves (and the reverse).
+  auto goal_policy = make_policy(c, 1);
+  models::ActorCriticConfig net = goal_policy->model().config();
+  EXPECT_THROW(rl::Policy(std::make_unique<models::ActorCritic>(net), goal_policy->observation(), 0.0F),
+               std::invalid_argument);
+  // A checkpoint keeps the setting: the loaded policy decides among goals.
+  const std::string path = ::testing::TempDir() + "goal_policy.safetensors";
+  save_policy_checkpoint(path, *goal_policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});
+  EXPECT_EQ(load_policy_checkpoint(path, 1).policy->goal_actions().max_moves, 8);
+}
+
+}  // namespace
+}  // namespace surveyor::learner
