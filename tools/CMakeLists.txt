@@ -4,6 +4,7 @@ add_library(surveyor_tools STATIC
   cmd_maps.cpp
   cmd_eval.cpp
   cmd_tune_frontier.cpp
+  cmd_goal_headroom.cpp
   cmd_train.cpp
   cmd_plot.cpp
   cmd_launch.cpp
