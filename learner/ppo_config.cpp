@@ -149,6 +149,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.random_start = c.random_start;
   v.threads = c.env_threads;
   v.goal_actions.max_moves = c.goal_max_moves;
+  v.goal_actions.ranking = hint_planner_config();
   v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
   if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
     v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(hint_planner_config()); };

@@ -85,8 +85,9 @@ struct PpoConfig {
 void validate(const PpoConfig& config);
 // The frontier planner's moves from map.start until its episode ends (the end-game starts' teacher).
 [[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config);
-// The settings of the frontier planner whose move is the action prior's hint (frontier_prior): one place,
-// so the hints of training (vec_env_config) and of evaluation (PolicyPlanner) come from the same planner.
+// The settings of the frontier planner whose move is the action prior's hint (frontier_prior) and whose goals
+// the goal action space ranks: one place, so training (vec_env_config) and evaluation (PolicyPlanner, via
+// the policy's GoalActionConfig) use the same planner.
 [[nodiscard]] planning::FrontierConfig hint_planner_config();
 // The policy a PPO config implies around `network`: its observation settings and action prior.
 [[nodiscard]] std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network,

@@ -12,8 +12,7 @@ void validate_goal_action_config(const GoalActionConfig& config) {
     throw std::invalid_argument(fmt::format("goal actions: max_moves = {} must be in 0..400", config.max_moves));
 }
 
-// The ranking planner is the default cost-utility planner: action 0 is then exactly the baseline's goal.
-GoalActions::GoalActions(const GoalActionConfig& config) : config_(config), ranker_(planning::FrontierConfig{}) {
+GoalActions::GoalActions(const GoalActionConfig& config) : config_(config), ranker_(config.ranking) {
   validate_goal_action_config(config);
 }
 

@@ -28,9 +28,17 @@ inline constexpr int kGoalActions = 8;  // the policy's 8 outputs: goals of rank
 
 struct GoalActionConfig {
   int max_moves = 0;  // 0: off (actions are moves); > 0: goal actions, at most this many moves per decision
+  planning::FrontierConfig ranking;  // the planner whose goals are ranked (learner: hint_planner_config())
 
   [[nodiscard]] bool enabled() const { return max_moves > 0; }
 };
+
+// Goal actions of at most `max_moves` moves per decision with the default planner's ranking.
+[[nodiscard]] inline GoalActionConfig goal_action_config(int max_moves) {
+  GoalActionConfig c;
+  c.max_moves = max_moves;
+  return c;
+}
 
 // Throws std::invalid_argument for a max_moves outside 0..400.
 void validate_goal_action_config(const GoalActionConfig& config);

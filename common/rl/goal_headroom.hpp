@@ -14,9 +14,9 @@
 namespace surveyor::rl {
 
 struct HeadroomConfig {
-  sim::EnvConfig env;          // target and step limit
-  int stride = 20;             // planner moves between decision points (>= 1)
-  GoalActionConfig goals{16};  // how a deviation is carried out (max_moves >= 1)
+  sim::EnvConfig env;                               // target and step limit
+  int stride = 20;                                  // planner moves between decision points (>= 1)
+  GoalActionConfig goals = goal_action_config(16);  // how a deviation is carried out (max_moves >= 1)
 };
 
 struct HeadroomRecord {

@@ -42,7 +42,7 @@ TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
   ec.target_exposure = 1.0;
   sim::MappingEnv env(ec);
   env.reset(map);
-  rl::GoalActions goals(rl::GoalActionConfig{50});
+  rl::GoalActions goals(rl::goal_action_config(50));
   const planning::PlannerInput in{env.knowledge(), env.agent(), env.rays()};
   goals.decide(in);
   ASSERT_GE(goals.goals().size(), 2U);
@@ -61,7 +61,7 @@ TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
               probe.utility({env.knowledge(), env.agent(), env.rays()}, goals.goals()[1]) == 0);
   EXPECT_GE(moves, 1);
   // At most max_moves moves per decision.
-  rl::GoalActions short_walks(rl::GoalActionConfig{2});
+  rl::GoalActions short_walks(rl::goal_action_config(2));
   sim::MappingEnv env2(ec);
   env2.reset(map);
   short_walks.decide({env2.knowledge(), env2.agent(), env2.rays()});
@@ -74,7 +74,7 @@ TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
   EXPECT_LE(n, 2);
   EXPECT_THROW(short_walks.begin(8), std::invalid_argument);
   EXPECT_THROW(short_walks.begin(-1), std::invalid_argument);
-  EXPECT_THROW(rl::GoalActions(rl::GoalActionConfig{-1}), std::invalid_argument);
+  EXPECT_THROW(rl::GoalActions(rl::goal_action_config(-1)), std::invalid_argument);
 }
 
 // A rank with no goal (fewer than 8 candidates) means the best goal.
@@ -86,7 +86,7 @@ TEST(GoalActions, AMissingRankMeansTheBestGoal) {
   sim::MappingEnv a(ec), b(ec);
   a.reset(map);
   b.reset(map);
-  rl::GoalActions ga(rl::GoalActionConfig{10}), gb(rl::GoalActionConfig{10});
+  rl::GoalActions ga(rl::goal_action_config(10)), gb(rl::goal_action_config(10));
   ga.decide({a.knowledge(), a.agent(), a.rays()});
   gb.decide({b.knowledge(), b.agent(), b.rays()});
   ASSERT_GE(ga.goals().size(), 1U);
