@@ -23,13 +23,7 @@ namespace surveyor::learner {
 namespace {
 
 PpoConfig prior_config(float weight) {
-  PpoConfig c;
-  c.obs_window = 64;
-  c.obs_output = 64;
-  c.num_envs = 3;
-  c.num_steps = 16;
-  c.threads = 1;
-  c.seed = 11;
+  PpoConfig c = testing::small_ppo_config(3, 16, 11);
   c.frontier_prior = weight;
   return c;
 }

@@ -22,13 +22,7 @@ namespace surveyor::learner {
 namespace {
 
 PpoConfig goal_config(int max_moves, float prior) {
-  PpoConfig c;
-  c.obs_window = 64;
-  c.obs_output = 64;
-  c.num_envs = 3;
-  c.num_steps = 8;
-  c.threads = 1;
-  c.seed = 5;
+  PpoConfig c = testing::small_ppo_config(3, 8, 5);
   c.frontier_prior = prior;
   c.goal_max_moves = max_moves;
   return c;

@@ -12,21 +12,13 @@
 #include "common/nn/losses/categorical.hpp"
 #include "common/rl/rollout_worker.hpp"
 #include "learner/checkpoint.hpp"
+#include "tests/learner/ppo_test_support.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::learner {
 namespace {
 
-PpoConfig small_config() {
-  PpoConfig c;
-  c.obs_window = 64;
-  c.obs_output = 64;
-  c.num_envs = 4;
-  c.num_steps = 16;
-  c.threads = 1;
-  c.seed = 7;
-  return c;
-}
+PpoConfig small_config() { return testing::small_ppo_config(4, 16, 7); }
 
 double probability_of(rl::Policy& policy, const std::vector<std::uint8_t>& observation, int action) {
   const std::span<const float> out = policy.forward(observation, 1);

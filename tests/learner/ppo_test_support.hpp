@@ -1,11 +1,24 @@
 #pragma once
 // Helpers the PPO config tests share.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
 #include "learner/ppo_config.hpp"
 
 namespace surveyor::testing {
+
+// A PPO config small enough for unit tests: the 64 x 64 one-channel view, 1 NN thread.
+inline learner::PpoConfig small_ppo_config(int num_envs, int num_steps, std::uint64_t seed) {
+  learner::PpoConfig c;
+  c.obs_window = 64;
+  c.obs_output = 64;
+  c.num_envs = num_envs;
+  c.num_steps = num_steps;
+  c.threads = 1;
+  c.seed = seed;
+  return c;
+}
 
 // validate(c)'s error message, or "accepted".
 inline std::string validation_message(const learner::PpoConfig& c) {
