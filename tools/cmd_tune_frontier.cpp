@@ -1,7 +1,8 @@
 // surveyor tune-frontier: grid search of the cost-utility planner's form and lambda, crossed with the
 // global-tour settings (cluster size, min gain; 0 = no tour), the pocket bonus (bonus, radius; 0 = none),
 // the end-game lambda (lambda, from exposure; < 0 = none), the lookahead (width, weight; 0 = none) and the
-// re-planning hysteresis (switch margin; 0 = none), on one or more tuning map sets (never on evaluation
+// re-planning hysteresis (switch margin; 0 = none), the return-walk cost (weight; 0 = none) and the started-room
+// rule (factor, radius, min gain, max doors; factor 0 = none), on one or more tuning map sets (never on evaluation
 // maps), ranked by success rate, then mean steps.
 #include <algorithm>
 #include <cstdio>
@@ -46,6 +47,10 @@ struct TuneOptions {
   std::vector<double> lookahead_weights{1.0};
   std::vector<double> switch_margins{0.0};
   std::vector<double> return_weights{0.0};
+  std::vector<double> room_factors{0.0};
+  std::vector<int> room_radii{6};
+  std::vector<int> room_min_gains{4};
+  std::vector<int> room_max_doors{2};
   bool all_cells = true;
   bool commit = false;
   bool nearest = true;
@@ -109,11 +114,13 @@ int run_tune(const TuneOptions& o) {
     const auto& s = t.summary;
     fmt::print(
         "{:<8} lambda {:>6.3f}  tour {:>3}/{:<3} pocket {:>4.2f}/{:<2} end {:>6.3f}@{:.2f} look {:>2}x{:<4.2f} "
-        "switch {:.2f}  return {:.2f}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure {:.2f}%  cpu {:.2f} "
+        "switch {:.2f}  return {:.2f}  rooms {:.2f}/{}/{}/{}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  exposure "
+        "{:.2f}%  cpu {:.2f} "
         "ms/step\n",
         t.form, t.config.lambda, t.config.tour_cluster_size, t.config.tour_min_gain, t.config.pocket_bonus,
         t.config.pocket_radius, t.config.end_lambda, t.config.end_exposure, t.config.lookahead_top_k,
-        t.config.lookahead_weight, t.config.switch_margin, t.config.return_weight, 100 * s.success_rate, s.mean_steps,
+        t.config.lookahead_weight, t.config.switch_margin, t.config.return_weight, t.config.room_factor,
+        t.config.room_radius, t.config.room_min_gain, t.config.room_max_doors, 100 * s.success_rate, s.mean_steps,
         s.std_steps, 100 * s.mean_final_exposure, t.cpu_ms_per_step);
     std::fflush(stdout);
   };
@@ -144,6 +151,18 @@ int run_tune(const TuneOptions& o) {
   }
   for (const double w : o.return_weights) {
     if (!(w >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --return-weights {} is < 0", w));
+  }
+  for (const double f : o.room_factors) {
+    if (!(f >= 0.0)) throw std::invalid_argument(fmt::format("tune-frontier: --room-factors {} is < 0", f));
+  }
+  for (const int r : o.room_radii) {
+    if (r < 0) throw std::invalid_argument(fmt::format("tune-frontier: --room-radii {} is < 0", r));
+  }
+  for (const int g : o.room_min_gains) {
+    if (g < 0) throw std::invalid_argument(fmt::format("tune-frontier: --room-min-gains {} is < 0", g));
+  }
+  for (const int d : o.room_max_doors) {
+    if (d < 1) throw std::invalid_argument(fmt::format("tune-frontier: --room-max-doors {} is < 1", d));
   }
   if (o.nearest) try_one("nearest", "exp");
   const std::size_t first_frontier = trials.size();
@@ -201,6 +220,22 @@ int run_tune(const TuneOptions& o) {
     f.switch_margin = v;
     return true;
   });
+  expand(o.room_factors, [](planning::FrontierConfig& f, double v) {
+    f.room_factor = v;
+    return true;
+  });
+  expand(o.room_radii, [](planning::FrontierConfig& f, int v) {
+    f.room_radius = v;
+    return f.room_factor > 0;
+  });
+  expand(o.room_min_gains, [](planning::FrontierConfig& f, int v) {
+    f.room_min_gain = v;
+    return f.room_factor > 0;
+  });
+  expand(o.room_max_doors, [](planning::FrontierConfig& f, int v) {
+    f.room_max_doors = v;
+    return f.room_factor > 0;
+  });
   for (const planning::FrontierConfig& g : grid) {
     for (const std::string& form : o.forms) {
       const auto& lambdas = form == "linear" ? o.linear_lambdas : form == "exp" ? o.exp_lambdas : o.rate_lambdas;
@@ -222,11 +257,11 @@ int run_tune(const TuneOptions& o) {
                                      });
   const planning::FrontierConfig& b = best->config;
   fmt::print(
-      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g} switch {:g} return {:g}: "
-      "success {:.2f}%, {:.1f} steps{}\n",
+      "best: form {} lambda {:g} tour {}/{} pocket {:g}/{} end {:g}@{:g} lookahead {}x{:g} switch {:g} return {:g} "
+      "rooms {:g}/{}/{}/{}: success {:.2f}%, {:.1f} steps{}\n",
       best->form, b.lambda, b.tour_cluster_size, b.tour_min_gain, b.pocket_bonus, b.pocket_radius, b.end_lambda,
-      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, b.switch_margin, b.return_weight,
-      100 * best->summary.success_rate, best->summary.mean_steps,
+      b.end_exposure, b.lookahead_top_k, b.lookahead_weight, b.switch_margin, b.return_weight, b.room_factor,
+      b.room_radius, b.room_min_gain, b.room_max_doors, 100 * best->summary.success_rate, best->summary.mean_steps,
       o.nearest ? fmt::format(" (nearest frontier: {:.1f})", trials[0].summary.mean_steps) : std::string());
   auto settings = [](const Trial& t) {
     const planning::FrontierConfig& f = t.config;
@@ -241,7 +276,11 @@ int run_tune(const TuneOptions& o) {
                           {"lookahead_top_k", f.lookahead_top_k},
                           {"lookahead_weight", f.lookahead_weight},
                           {"switch_margin", f.switch_margin},
-                          {"return_weight", f.return_weight}};
+                          {"return_weight", f.return_weight},
+                          {"room_factor", f.room_factor},
+                          {"room_radius", f.room_radius},
+                          {"room_min_gain", f.room_min_gain},
+                          {"room_max_doors", f.room_max_doors}};
   };
   if (!o.json_out.empty()) {
     nlohmann::json j;
@@ -299,6 +338,16 @@ void add_tune_frontier_command(CLI::App& app, CommandTable& table) {
       ->capture_default_str();
   cmd->add_option("--return-weights", o->return_weights,
                   "return-walk cost weights to try (lookahead goals pay for the pocket cells they leave; 0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--room-factors", o->room_factors,
+                  "started-room factors to try (keep the goals in a started room while its best scores this much of "
+                  "the best; 0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--room-radii", o->room_radii, "rooms: steps within which a room seen into counts as started")
+      ->capture_default_str();
+  cmd->add_option("--room-min-gains", o->room_min_gains, "rooms: cells a started room's best goal must expose")
+      ->capture_default_str();
+  cmd->add_option("--room-max-doors", o->room_max_doors, "rooms: known doors above which a region is a hub")
       ->capture_default_str();
   cmd->add_option("--path-gain-top-k", o->path_gain_top_k, "re-rank the K best goals by the gain along their path")
       ->capture_default_str();

@@ -88,6 +88,16 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--return-weight", options.frontier.return_weight,
                  "lookahead goals pay this times the walk back to the pocket cells they leave (0 = off)")
       ->capture_default_str();
+  cmd.add_option("--room-factor", options.frontier.room_factor,
+                 "keep the goals in a started room while its best scores this fraction of the best (0 = off)")
+      ->capture_default_str();
+  cmd.add_option("--room-radius", options.frontier.room_radius, "rooms: steps within which a room counts as started")
+      ->capture_default_str();
+  cmd.add_option("--room-min-gain", options.frontier.room_min_gain, "rooms: cells a started room's best must expose")
+      ->capture_default_str();
+  cmd.add_option("--room-max-doors", options.frontier.room_max_doors,
+                 "rooms: known doors above which a region is a hub")
+      ->capture_default_str();
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -34,6 +36,14 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: switch_margin {} must be >= 0", config.switch_margin));
   if (!(config.return_weight >= 0.0))
     throw std::invalid_argument(fmt::format("frontier: return_weight {} must be >= 0", config.return_weight));
+  if (!(config.room_factor >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: room_factor {} must be >= 0", config.room_factor));
+  if (config.room_radius < 0)
+    throw std::invalid_argument(fmt::format("frontier: room_radius {} must be >= 0", config.room_radius));
+  if (config.room_min_gain < 0)
+    throw std::invalid_argument(fmt::format("frontier: room_min_gain {} must be >= 0", config.room_min_gain));
+  if (config.room_max_doors < 1)
+    throw std::invalid_argument(fmt::format("frontier: room_max_doors {} must be >= 1", config.room_max_doors));
   if (std::isnan(config.end_lambda))
     throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
@@ -54,6 +64,9 @@ std::string FrontierPlanner::name() const {
   if (config_.switch_margin > 0.0) extras += fmt::format(", switch margin {:g}", config_.switch_margin);
   if (config_.return_weight > 0.0)
     extras += fmt::format(", return walk {:g}/{}", config_.return_weight, config_.pocket_radius);
+  if (config_.room_factor > 0.0)
+    extras += fmt::format(", rooms {:g}/{}/{}/{}", config_.room_factor, config_.room_radius, config_.room_min_gain,
+                          config_.room_max_doors);
   return fmt::format("frontier({}, lambda={:g}{}{}{})", kForms[static_cast<int>(config_.form)], config_.lambda,
                      config_.all_cells ? ", all cells" : "", tour, extras);
 }
@@ -193,6 +206,167 @@ double FrontierPlanner::path_utility(const PlannerInput& input, int goal) {
   int gain = 0;
   for (const int c : path_) gain += count_from(input, c);
   return weighted(gain);
+}
+
+bool FrontierPlanner::is_door(const sim::KnowledgeMap& k, int x, int y) const {
+  // A door is a gap of at most kMaxDoorWidth known free cells in a straight wall: along one axis the free run
+  // through (x, y) ends at known obstacles (the jambs) on both sides, and at least one jamb is the end of a
+  // thin wall on that axis (the wall goes on beyond it, and both its neighbours across the axis are not
+  // obstacles). The last test keeps corridors whole: a corridor's cross-section also ends at obstacles, but
+  // those are cells of long walls along the corridor, with obstacles on both sides across the axis.
+  constexpr int kMaxDoorWidth = 4;  // d1 doors are 2-4 cells wide (common/maps/gen_d1.cpp)
+  const int w = k.width();
+  const int h = k.height();
+  auto obstacle = [&](int cx, int cy) {  // outside the grid counts as an obstacle
+    return cx < 0 || cy < 0 || cx >= w || cy >= h || k.at(cx, cy) == sim::kObstacleValue;
+  };
+  for (int axis = 0; axis < 2; ++axis) {
+    const int dx = axis == 0 ? 1 : 0;
+    const int dy = 1 - dx;
+    int ends[2] = {0, 0};  // steps to the jamb on each side
+    bool ok = true;
+    for (int side = 0; side < 2 && ok; ++side) {
+      const int s = side == 0 ? -1 : 1;
+      int d = 1;
+      for (; d <= kMaxDoorWidth; ++d) {
+        const int cx = x + s * d * dx;
+        const int cy = y + s * d * dy;
+        if (obstacle(cx, cy)) break;
+        if (k.at(cx, cy) != sim::kFreeValue) {  // unknown: not a door (yet)
+          ok = false;
+          break;
+        }
+      }
+      if (d > kMaxDoorWidth) ok = false;
+      ends[side] = d;
+    }
+    if (!ok || ends[0] + ends[1] - 1 > kMaxDoorWidth) continue;
+    for (int side = 0; side < 2; ++side) {
+      const int s = side == 0 ? -1 : 1;
+      const int jx = x + s * ends[side] * dx;
+      const int jy = y + s * ends[side] * dy;
+      if (obstacle(jx + s * dx, jy + s * dy) && !obstacle(jx + dy, jy + dx) && !obstacle(jx - dy, jy - dx)) return true;
+    }
+  }
+  return false;
+}
+
+int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
+  const sim::KnowledgeMap& k = input.knowledge;
+  const int w = k.width();
+  const int h = k.height();
+  const auto cells = static_cast<std::size_t>(w * h);
+  region_.assign(cells, -1);
+  door_.assign(cells, 0);
+  door_cells_.clear();
+  for (const int i : field_.order()) {
+    if (is_door(k, i % w, i / w)) {
+      door_[static_cast<std::size_t>(i)] = 1;
+      door_cells_.push_back(i);
+    }
+  }
+  // Regions: 4-connected reachable non-door cells (a door spans its gap, so every way across it passes a
+  // door cell), seeded in order of distance, so a region's seed is its nearest cell.
+  static constexpr int kDx[4] = {1, -1, 0, 0};
+  static constexpr int kDy[4] = {0, 0, 1, -1};
+  region_near_.clear();
+  for (const int seed : field_.order()) {
+    const auto ss = static_cast<std::size_t>(seed);
+    if (region_[ss] >= 0 || door_[ss] != 0) continue;
+    const int id = static_cast<int>(region_near_.size());
+    region_near_.push_back(field_.distance(seed));
+    region_[ss] = id;
+    queue_.assign(1, seed);
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      const int c = queue_[head];
+      for (int a = 0; a < 4; ++a) {
+        const int x = c % w + kDx[a];
+        const int y = c / w + kDy[a];
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        const int n = y * w + x;
+        const auto ns = static_cast<std::size_t>(n);
+        if (region_[ns] >= 0 || door_[ns] != 0 || field_.distance(n) == DistanceField::kUnreachable) continue;
+        region_[ns] = id;
+        queue_.push_back(n);
+      }
+    }
+  }
+  const auto regions = region_near_.size();
+  if (regions == 0) return -1;
+  // Known doors per region: the door segments (4-connected door cells) beside it.
+  region_doors_.assign(regions, 0);
+  region_last_segment_.assign(regions, -1);
+  std::vector<std::uint8_t>& seen = door_;  // 1: a door cell not yet in a segment, 2: in one
+  int segment = 0;
+  for (const int seed : door_cells_) {
+    if (seen[static_cast<std::size_t>(seed)] != 1) continue;
+    seen[static_cast<std::size_t>(seed)] = 2;
+    queue_.assign(1, seed);
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      const int c = queue_[head];
+      for (int a = 0; a < 4; ++a) {
+        const int x = c % w + kDx[a];
+        const int y = c / w + kDy[a];
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        const int n = y * w + x;
+        const auto ns = static_cast<std::size_t>(n);
+        if (seen[ns] == 1) {
+          seen[ns] = 2;
+          queue_.push_back(n);
+        } else if (const int r = region_[ns]; r >= 0 && region_last_segment_[static_cast<std::size_t>(r)] != segment) {
+          region_last_segment_[static_cast<std::size_t>(r)] = segment;
+          ++region_doors_[static_cast<std::size_t>(r)];
+        }
+      }
+    }
+    ++segment;
+  }
+  // Each region's best candidate.
+  region_best_.assign(regions, -1);
+  region_score_.assign(regions, -std::numeric_limits<double>::infinity());
+  for (const Candidate& c : candidates_) {
+    const int r = region_[static_cast<std::size_t>(c.cell)];
+    if (r < 0) continue;
+    const auto rs = static_cast<std::size_t>(r);
+    if (c.score > region_score_[rs]) {
+      region_score_[rs] = c.score;
+      region_best_[rs] = c.cell;
+    }
+  }
+  // A started room: a region with at most room_max_doors known doors whose best goal would expose at least
+  // room_min_gain cells.
+  auto started = [&](int r) {
+    const auto rs = static_cast<std::size_t>(r);
+    return region_doors_[rs] <= config_.room_max_doors && region_best_[rs] >= 0 &&
+           utility(input, region_best_[rs]) >= config_.room_min_gain;
+  };
+  // The last step's focus while it is still started (measured: without this the agent turned back and forth
+  // at a door between two rooms and stalled on 2-3% of the d1 tuning maps); else the agent's own room while
+  // its best goal scores at least room_factor of the best; else (from a hub, a
+  // door or a finished room) the best-scoring started room within room_radius steps, however low its score:
+  // the exp discount makes a room 13 steps back worth nearly nothing against the goals ahead, and leaving it
+  // for the end is the walk back the greedy rule takes.
+  if (focus_cell_ >= 0 && static_cast<std::size_t>(focus_cell_) < cells) {
+    const int kept = region_[static_cast<std::size_t>(focus_cell_)];
+    if (kept >= 0 && started(kept)) {
+      focus_cell_ = region_best_[static_cast<std::size_t>(kept)];
+      return kept;
+    }
+  }
+  focus_cell_ = -1;
+  const int own = region_[static_cast<std::size_t>(input.agent.y * w + input.agent.x)];
+  if (own >= 0 && region_score_[static_cast<std::size_t>(own)] >= config_.room_factor * best_score && started(own)) {
+    focus_cell_ = region_best_[static_cast<std::size_t>(own)];
+    return own;
+  }
+  int focus = -1;
+  for (std::size_t r = 0; r < regions; ++r) {
+    if (static_cast<int>(r) == own || region_near_[r] > config_.room_radius || region_best_[r] < 0) continue;
+    if (focus >= 0 && region_score_[r] <= region_score_[static_cast<std::size_t>(focus)]) continue;
+    if (started(static_cast<int>(r))) focus = static_cast<int>(r);
+  }
+  if (focus >= 0) focus_cell_ = region_best_[static_cast<std::size_t>(focus)];
+  return focus;
 }
 
 void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
@@ -465,6 +639,32 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       if (c.score > best_score || (c.score == best_score && c.cell == previous_goal_)) {
         best = c.cell;
         best_score = c.score;
+      }
+    }
+  }
+  if (config_.room_factor > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0 && best >= 0) {
+    // Rooms: keep the goals to the started room (and the door cells beside it) while it is worth finishing.
+    const int focus = focus_room(input, best_score);
+    if (focus >= 0) {
+      const int w = k.width();
+      auto in_focus = [&](int c) {
+        if (region_[static_cast<std::size_t>(c)] == focus) return true;
+        if (door_[static_cast<std::size_t>(c)] == 0) return false;
+        const int x = c % w;
+        const int y = c / w;
+        return (x > 0 && region_[static_cast<std::size_t>(c - 1)] == focus) ||
+               (x + 1 < w && region_[static_cast<std::size_t>(c + 1)] == focus) ||
+               (y > 0 && region_[static_cast<std::size_t>(c - w)] == focus) ||
+               (y + 1 < k.height() && region_[static_cast<std::size_t>(c + w)] == focus);
+      };
+      std::erase_if(candidates_, [&](const Candidate& c) { return !in_focus(c.cell); });
+      best = -1;
+      best_score = -std::numeric_limits<double>::infinity();
+      for (const Candidate& c : candidates_) {
+        if (c.score > best_score || (c.score == best_score && c.cell == previous_goal_)) {
+          best = c.cell;
+          best_score = c.score;
+        }
       }
     }
   }

@@ -54,6 +54,22 @@
 // less what it is worth after the walk to the goal and back (D: steps to the goal, b: steps from the goal to
 // the nearest of the pocket cells' nearest viewpoints), and the goal's path score loses the sum (so the
 // lookahead's first goals carry it too).
+// `room_factor` f > 0 turns on room awareness (off by default; docs/RESULTS.md, "Tuning"), against rooms looked
+// into through their door, left, and walked back to at the end:
+//  - a door cell is a reachable known free cell in a gap of at most 4 cells in a straight wall: along one axis
+//    its free run ends at known obstacles (jambs) on both sides, and at least one jamb ends a thin wall (the
+//    wall goes on beyond it, nothing blocks it across the axis), which keeps a corridor's cross-section whole;
+//  - the reachable known free cells split at the door cells into regions (4-connected); a region with at most
+//    `room_max_doors` known doors (door segments beside it) is a room, one with more a hub (a corridor);
+//  - a started room is a room whose best-scoring candidate would expose at least `room_min_gain` cells;
+//  - the focus is the last step's focus room while it is still a started room (so the agent cannot turn back
+//    and forth between two rooms at a door); else the agent's own region if it is a started room whose best
+//    candidate scores at least f times the best candidate's; else the best-scoring started room whose nearest
+//    cell is within `room_radius` steps, however low its score (the exp discount prices a room 13 steps back
+//    at e^-3.9 of its cells);
+//  - with a focus, the candidates are cut to the focus's cells and the door cells beside it before the
+//    path-gain re-ranking and the lookahead, which then run as usual. A focus always holds a candidate that
+//    exposes something, so the planner still never stalls.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -90,17 +106,24 @@ struct FrontierConfig {
   double lookahead_weight = 1.0;  // lookahead: weight of the second goal's score
   double switch_margin = 0.0;     // > 0: keep the previous goal unless the best beats it by this (relative)
   double return_weight = 0.0;     // > 0: lookahead goals pay for the pocket cells they leave behind (walk back)
+  double room_factor = 0.0;       // > 0: finish the started room while its best goal scores this much of the best
+  int room_radius = 6;            // rooms: a room whose nearest cell is this many steps away counts as started
+  int room_min_gain = 4;          // rooms: a started room's best goal must expose at least this many cells
+  int room_max_doors = 2;         // rooms: a region with more known doors is a hub (a corridor), not a room
 };
 
 class FrontierPlanner final : public Planner {
  public:
   // Throws std::invalid_argument for a negative lambda, path_gain_top_k, tour_cluster_size, pocket_bonus,
-  // pocket_radius, lookahead_top_k, lookahead_weight, switch_margin or return_weight, a tour_min_gain under 1, an
-  // end_exposure outside [0, 1], or a NaN end_lambda.
+  // pocket_radius, lookahead_top_k, lookahead_weight, switch_margin, return_weight, room_factor, room_radius or
+  // room_min_gain, a tour_min_gain or room_max_doors under 1, an end_exposure outside [0, 1], or a NaN end_lambda.
   explicit FrontierPlanner(const FrontierConfig& config);
 
   [[nodiscard]] std::string name() const override;
-  void reset() override { previous_goal_ = -1; }
+  void reset() override {
+    previous_goal_ = -1;
+    focus_cell_ = -1;
+  }
   std::optional<int> act(const PlannerInput& input) override;
 
   // Utility of standing at cell i (exposed for tests and tools).
@@ -127,6 +150,10 @@ class FrontierPlanner final : public Planner {
     kRecord,  // ... and records, per crossed cell, the distance of the candidate it is counted from
     kCount,   // ... and counts the pocket cells among them (pockets_)
   };
+  // Rooms: splits the reachable known free cells into regions at door cells (region_, door_) and returns the
+  // region whose goals this step is kept to (-1: none), chosen from candidates_.
+  int focus_room(const PlannerInput& input, double best_score);
+  [[nodiscard]] bool is_door(const sim::KnowledgeMap& k, int x, int y) const;
   // Tour mode: builds clusters_, labels unknown cells, and returns the first cluster of the tour (-1: none).
   int tour_first_cluster(const PlannerInput& input);
   void build_clusters(const sim::KnowledgeMap& k);
@@ -164,6 +191,16 @@ class FrontierPlanner final : public Planner {
   bool collect_virtual_ = false;       // count_from also appends what it counts to virtual_cells_
   std::vector<Candidate> candidates_;
   std::vector<int> path_;
+  // Rooms mode buffers (reused between steps).
+  std::vector<std::int32_t> region_;       // per cell: region id of a reachable non-door free cell, else -1
+  std::vector<std::uint8_t> door_;         // per cell: 1 for a reachable door cell
+  std::vector<int> door_cells_;            // the door cells of this step
+  std::vector<std::int32_t> region_near_;  // per region: steps from the agent to its nearest cell
+  std::vector<int> region_doors_;          // per region: door segments beside it
+  std::vector<int> region_best_;           // per region: its best-scoring candidate (-1: none)
+  std::vector<double> region_score_;       // ... and that score
+  std::vector<int> region_last_segment_;   // per region: the last door segment counted beside it
+  int focus_cell_ = -1;                    // a cell of the last step's focus room (-1: none)
   int previous_goal_ = -1;
 
   // Tour mode buffers (reused between steps).

@@ -61,6 +61,10 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "eval --maps " + set + " --switch-margin -0.5", "switch_margin -0.5");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --return-weights 1 -2", "--return-weights -2");
   expect_cli_failure(dir, "eval --maps " + set + " --return-weight -2", "return_weight -2");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-factors 0.5 -1", "--room-factors -1");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-max-doors 0", "--room-max-doors 0");
+  expect_cli_failure(dir, "eval --maps " + set + " --room-factor -1", "room_factor -1");
+  expect_cli_failure(dir, "eval --maps " + set + " --room-factor 0.5 --room-radius -3", "room_radius -3");
 }
 
 std::string shipped_predictor() {

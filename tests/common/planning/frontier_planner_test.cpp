@@ -188,6 +188,52 @@ TEST(FrontierPlanner, EndLambdaAppliesOnceTheKnownExposureReachesEndExposure) {
   EXPECT_EQ(first_goal(c, s).x, near_goal);
 }
 
+// A corridor (rows 6-8) that goes on, unknown, from x = 29 on; above it two mapped closets behind doors, and
+// below it, left of the agent (x = 22), the door (x = 8-9 of row 9) of a room the agent has looked into: the
+// door and the two cells behind it are known, the 14 x 10 room beyond is not.
+DrawnState corridor_and_room_behind() {
+  std::vector<std::string> rows(22, std::string(52, ' '));
+  for (int x = 1; x <= 50; ++x) {
+    rows[0][static_cast<std::size_t>(x)] = '#';
+    rows[5][static_cast<std::size_t>(x)] = '#';
+    for (int y = 6; y <= 8; ++y) rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = x <= 28 ? '.' : '?';
+    rows[9][static_cast<std::size_t>(x)] = x <= 28 ? '#' : '!';
+  }
+  for (int y = 1; y <= 4; ++y) {  // the closets: x 1-18 and 20-28, mapped
+    for (int x = 1; x <= 28; ++x) rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = x == 19 ? '#' : '.';
+  }
+  rows[5][12] = rows[5][13] = rows[5][24] = rows[5][25] = '.';  // their doors
+  for (int y = 10; y <= 20; ++y) {                              // the room: x 1-14
+    for (int x = 1; x <= 15; ++x) {
+      rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = y == 20 || x == 15 ? '!' : '?';
+    }
+  }
+  rows[9][8] = rows[9][9] = '.';    // its door
+  rows[10][8] = rows[10][9] = '.';  // seen through it
+  rows[7][22] = 'A';
+  return drawn_state(rows);
+}
+
+TEST(FrontierPlanner, StartedRoomIsFinishedBeforeTheCorridorAhead) {
+  const DrawnState s = corridor_and_room_behind();
+  FrontierConfig c;  // defaults: no rooms; the corridor ahead, 7 steps away, beats the room 12 steps back
+  ASSERT_GT(first_goal(c, s).x, s.agent.x);
+  c.room_factor = 0.5;
+  c.room_radius = 15;
+  c.room_min_gain = 12;
+  const Cell g = first_goal(c, s);
+  EXPECT_GE(g.y, 9) << "the goal is the door or the room behind it";
+  EXPECT_LT(g.x, 15);
+  c.room_radius = 10;  // the room is 12 steps away: not started
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.room_radius = 15;
+  c.room_max_doors = 3;  // the corridor (3 doors) counts as a room: the agent's own, and its goals score best
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.room_max_doors = 2;
+  c.room_min_gain = 500;  // the room's best goal exposes fewer cells: not worth a visit
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+}
+
 // A corridor (row 6) whose upper wall (row 5) has unknown alcoves: cells [x0, x0 + width) of row 5, seen only
 // from corridor cells a few steps from them. The agent stands at x = 20 and has sensed from there.
 DrawnState corridor_with_alcoves(const std::vector<std::array<int, 3>>& alcoves) {
@@ -258,6 +304,10 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   FrontierConfig return_walk;
   return_walk.return_weight = 8.0;
   return_walk.pocket_radius = 10;
+  FrontierConfig rooms;
+  rooms.room_factor = 0.5;
+  rooms.room_radius = 15;
+  rooms.room_min_gain = 12;
   FrontierConfig end_game;
   end_game.end_lambda = 0.1;
   end_game.end_exposure = 0.8;
@@ -271,6 +321,7 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
                                       lookahead,
                                       hysteresis,
                                       return_walk,
+                                      rooms,
                                       greedy};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
@@ -321,6 +372,18 @@ TEST(FrontierPlanner, RejectsBadConfig) {
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
   c = FrontierConfig{};
   c.switch_margin = -0.1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.room_factor = -0.5;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.room_radius = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.room_min_gain = -1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.room_max_doors = 0;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
 }
 
