@@ -18,7 +18,11 @@ GoalActions::GoalActions(const GoalActionConfig& config) : config_(config), rank
 
 void GoalActions::decide(const planning::PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
-  goals_ = ranker_.ranked_goals(input, kGoalActions);
+  const auto cells = static_cast<std::size_t>(k.width() * k.height());
+  const bool ranked_here = ranked_agent_ == input.agent && ranked_knowledge_.size() == cells &&
+                           std::equal(ranked_knowledge_.begin(), ranked_knowledge_.end(), k.values());
+  goals_ = ranked_here ? std::move(ranked_goals_) : ranker_.ranked_goals(input, kGoalActions);
+  ranked_knowledge_.clear();
   paths_.resize(goals_.size());
   field_.compute(k, input.agent);
   for (std::size_t g = 0; g < goals_.size(); ++g) {
@@ -45,8 +49,14 @@ std::optional<int> GoalActions::next_move(const planning::PlannerInput& input) {
     return std::nullopt;
   if (ranker_.utility(input, goal_) == 0) return std::nullopt;
   if (following_ && moves_ > 0) {
-    const std::vector<int> best = ranker_.ranked_goals(input, 1);
-    if (best.empty() || best[0] != goal_) return std::nullopt;
+    // The whole ranking, kept with the state it is of: when the planner's best goal has changed, the next
+    // decide() is at this very state and reuses it instead of ranking again.
+    ranked_goals_ = ranker_.ranked_goals(input, kGoalActions);
+    if (ranked_goals_.empty() || ranked_goals_[0] != goal_) {
+      ranked_agent_ = input.agent;
+      ranked_knowledge_.assign(k.values(), k.values() + static_cast<std::ptrdiff_t>(k.width() * k.height()));
+      return std::nullopt;
+    }
   }
   field_.compute(k, input.agent);
   // Known free cells stay known and free, so a goal that was reachable stays reachable.

@@ -14,6 +14,7 @@
 // undoes it; one goal decision covers a whole leg (several moves), so an episode is tens of decisions
 // instead of hundreds of moves and a different choice is carried out. The observation shows the goals: one
 // image channel per rank with the path to that goal (sim::ObservationConfig::goal_channels).
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -51,6 +52,7 @@ class GoalActions {
   // Forgets the running decision (a new episode).
   void begin_episode() {
     goals_.clear();
+    ranked_knowledge_.clear();
     goal_ = -1;
   }
   // Ranks the goals at this state (a decision point). The ranking depends on the state alone.
@@ -72,6 +74,10 @@ class GoalActions {
   planning::DistanceField field_;
   std::vector<int> goals_;
   std::vector<std::vector<int>> paths_;
+  // next_move's ranking of the state where following the planner ended (empty knowledge: none).
+  std::vector<int> ranked_goals_;
+  Cell ranked_agent_{-1, -1};
+  std::vector<std::uint8_t> ranked_knowledge_;
   int goal_ = -1;
   bool following_ = false;  // the goal is the planner's best: the decision ends when that changes
   int moves_ = 0;
