@@ -16,6 +16,7 @@
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
 #include "tests/learner/ppo_test_support.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::learner {
@@ -66,9 +67,15 @@ TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
     ++n;
   }
   EXPECT_LE(n, 2);
-  EXPECT_THROW(short_walks.begin(8), std::invalid_argument);
-  EXPECT_THROW(short_walks.begin(-1), std::invalid_argument);
-  EXPECT_THROW(rl::GoalActions(rl::goal_action_config(-1)), std::invalid_argument);
+  using testing::error_of;
+  EXPECT_NE(error_of<std::invalid_argument>([&] { short_walks.begin(8); }).find("action 8 is outside 0..7"),
+            std::string::npos);
+  EXPECT_NE(error_of<std::invalid_argument>([&] { short_walks.begin(-1); }).find("action -1 is outside 0..7"),
+            std::string::npos);
+  EXPECT_NE(error_of<std::invalid_argument>([] {
+              rl::GoalActions g(rl::goal_action_config(-1));
+            }).find("max_moves = -1 must be in 0..400"),
+            std::string::npos);
 }
 
 // A rank with no goal (fewer than 8 candidates) means the best goal.
@@ -209,12 +216,24 @@ TEST(GoalActions, MismatchedSettingsAreRefusedWithTheirNames) {
   }
   v = vec_env_config(c, 2, 1);
   v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}); };
-  EXPECT_THROW(rl::VecEnv(v, maps), std::invalid_argument);
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] { rl::VecEnv envs(v, maps); }).find("take no hint planner"),
+            std::string::npos);
   // A policy whose image has goal channels but whose actions are moves (and the reverse).
   auto goal_policy = make_policy(c, 1);
   models::ActorCriticConfig net = goal_policy->model().config();
-  EXPECT_THROW(rl::Policy(std::make_unique<models::ActorCritic>(net), goal_policy->observation(), 0.0F),
-               std::invalid_argument);
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
+              rl::Policy p(std::make_unique<models::ActorCritic>(net), goal_policy->observation(), 0.0F);
+            }).find("goal_channels = 8 do not fit move actions (0)"),
+            std::string::npos);
+  PpoConfig moves = c;
+  moves.goal_max_moves = 0;
+  auto move_policy = make_policy(moves, 1);
+  const models::ActorCriticConfig move_net = move_policy->model().config();
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
+              rl::Policy p(std::make_unique<models::ActorCritic>(move_net), move_policy->observation(), 0.0F,
+                           rl::goal_action_config(8));
+            }).find("goal_channels = 0 do not fit goal actions (8)"),
+            std::string::npos);
   // A checkpoint keeps the setting: the loaded policy decides among goals.
   const std::string path = ::testing::TempDir() + "goal_policy.safetensors";
   save_policy_checkpoint(path, *goal_policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});

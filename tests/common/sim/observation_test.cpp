@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/sim/mapping_env.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::sim {
@@ -160,12 +161,21 @@ TEST(Observation, GoalChannelsDrawEachPathInItsOwnChannel) {
   EXPECT_EQ(small[static_cast<std::size_t>((4 * 8 + 4) * 2)], kAgentValue);
   // More paths than goal channels, and a goal channel count out of range, are refused.
   const std::vector<std::vector<int>> two{{1 * w + 2}, {1 * w + 3}};
-  EXPECT_THROW(encode_observation(env.knowledge(), env.agent(), fine, small, small_scratch, two),
-               std::invalid_argument);
+  using testing::error_of;
+  EXPECT_NE(error_of<std::invalid_argument>([&] {
+              encode_observation(env.knowledge(), env.agent(), fine, small, small_scratch, two);
+            }).find("2 goal paths for 1 goal channels"),
+            std::string::npos);
   fine.goal_channels = 9;
-  EXPECT_THROW(validate_observation_config(fine), std::invalid_argument);
+  EXPECT_NE(error_of<std::invalid_argument>([&] {
+              validate_observation_config(fine);
+            }).find("goal_channels = 9 must be in 0..8"),
+            std::string::npos);
   fine.goal_channels = -1;
-  EXPECT_THROW(validate_observation_config(fine), std::invalid_argument);
+  EXPECT_NE(error_of<std::invalid_argument>([&] {
+              validate_observation_config(fine);
+            }).find("goal_channels = -1 must be in 0..8"),
+            std::string::npos);
 }
 
 }  // namespace
