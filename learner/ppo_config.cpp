@@ -76,6 +76,9 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("bc_epochs", &c.bc_epochs, "imitation warm start: behaviour-cloning passes over the demonstrations");
   t.add("bc_learning_rate", &c.bc_learning_rate, "imitation warm start: Adam step size");
   t.add("bc_dagger_rounds", &c.bc_dagger_rounds, "imitation warm start: DAgger rounds (policy drives, planner labels)");
+  t.add("bc_labels", &c.bc_labels, "imitation warm start from a goal-labels file (goal actions; \"\" = off)");
+  t.add("bc_label_temperature", &c.bc_label_temperature, "goal labels: soft-target temperature, steps");
+  t.add("bc_label_margin", &c.bc_label_margin, "goal labels: steps a deviation must save over the planner");
   t.add("threads", &c.threads, "NN threads of the learner");
   t.add("checkpoint_every", &c.checkpoint_every, "updates between checkpoints (0 = end only)");
   t.add("keep_checkpoints", &c.keep_checkpoints, "periodic checkpoints kept");
@@ -124,6 +127,13 @@ void validate(const PpoConfig& c) {
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
+  if (!c.bc_labels.empty()) {
+    if (c.goal_max_moves == 0) bad("bc_labels", c.bc_labels, "needs goal actions (goal_max_moves > 0)");
+    if (c.bc_steps != 0) bad("bc_labels", c.bc_labels, "and bc_steps > 0 are two warm starts; set one");
+    if (c.bc_dagger_rounds != 0) bad("bc_labels", c.bc_labels, "has no DAgger rounds (set bc_dagger_rounds: 0)");
+  }
+  if (!(c.bc_label_temperature > 0.0)) bad("bc_label_temperature", c.bc_label_temperature, "must be > 0");
+  if (!(c.bc_label_margin >= 0.0)) bad("bc_label_margin", c.bc_label_margin, "must be >= 0");
   if (c.threads < 1 || c.threads > 64) bad("threads", c.threads, "is outside 1..64");
   if (c.checkpoint_every < 0) bad("checkpoint_every", c.checkpoint_every, "must be >= 0");
   if (c.keep_checkpoints < 1) bad("keep_checkpoints", c.keep_checkpoints, "must be >= 1");

@@ -68,6 +68,13 @@ struct PpoConfig {
   int bc_epochs = 4;               // behaviour-cloning passes over them
   double bc_learning_rate = 1e-3;  // Adam step size of behaviour cloning
   int bc_dagger_rounds = 0;        // DAgger rounds after cloning, bc_steps policy-driven steps each
+  // Cloning the rollout-improved planner instead (goal actions only): a `surveyor goal-labels` file whose
+  // states are fitted to a soft target over the 8 ranks, p_k ~ exp(-(cost_k - min cost) / temperature),
+  // cost_k = the episode's steps with rank k (rank 0 credited bc_label_margin steps, so a deviation must
+  // save more than that to be preferred; a failed episode costs max_steps + 1000 * its exposure deficit).
+  std::string bc_labels;              // "" = off; else bc_steps must be 0
+  double bc_label_temperature = 2.0;  // steps; > 0
+  double bc_label_margin = 1.0;       // steps; >= 0
   // Engineering.
   int threads = 2;                 // NN threads of the learner
   int checkpoint_every = 20;       // updates between checkpoints (0 = only at the end)

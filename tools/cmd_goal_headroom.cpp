@@ -1,11 +1,18 @@
 // surveyor goal-headroom: how much one goal-level decision other than the frontier planner's could save
 // (rl::goal_headroom, measured with the true map: an analysis of the goal action space's potential, on
 // training or tuning maps, not a planner).
+// surveyor goal-labels: the same rollouts at the planner's own decision states, written as teacher labels
+// (rl::goal_labels, common/rl/goal_label_file.hpp) for cloning the rollout-improved planner.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -17,6 +24,7 @@
 
 #include "common/maps/map_set.hpp"
 #include "common/rl/goal_headroom.hpp"
+#include "common/rl/goal_label_file.hpp"
 #include "common/util/atomic_file.hpp"
 #include "tools/commands.hpp"
 
@@ -120,7 +128,146 @@ int run_headroom(const HeadroomOptions& o) {
   return 0;
 }
 
+struct LabelOptions {
+  std::string maps;
+  std::string out;
+  double target = 0.98;
+  int max_steps = 400;
+  int decision_stride = 4;
+  int goal_max_moves = 16;
+  int random_starts = 1;
+  std::uint64_t seed = 1;
+  int limit = 0;
+  int threads = 2;
+};
+
+// Episode `episode` of map `index`: 0 starts at the map's start, k >= 1 at a free cell drawn from a
+// splitmix64 stream of (seed, map, k), so a label run is reproducible and resumable per episode.
+Cell episode_start(const Map& map, std::size_t index, int episode, std::uint64_t seed) {
+  if (episode == 0) return map.start;
+  std::vector<int> free;
+  for (int i = 0; i < map.cell_count(); ++i)
+    if (map.obstacle[static_cast<std::size_t>(i)] == 0) free.push_back(i);
+  constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15U, kMix1 = 0xBF58476D1CE4E5B9U, kMix2 = 0x94D049BB133111EBU;
+  const std::uint64_t map_key = index + 1, episode_key = static_cast<unsigned>(episode);
+  std::uint64_t z = seed ^ (kGolden * map_key) ^ (kMix1 * episode_key);  // splitmix64's finaliser
+  z = (z ^ (z >> 30U)) * kMix1;
+  z = (z ^ (z >> 27U)) * kMix2;
+  z ^= z >> 31U;
+  const int cell = free[z % free.size()];
+  return Cell{cell % map.width, cell / map.width};
+}
+
+int run_labels(const LabelOptions& o) {
+  if (!(o.target > 0.0 && o.target <= 1.0))
+    throw std::invalid_argument(fmt::format("goal-labels: --target {} is outside (0, 1]", o.target));
+  if (o.threads < 1 || o.threads > 64)
+    throw std::invalid_argument(fmt::format("goal-labels: --threads {} is outside 1..64", o.threads));
+  if (o.limit < 0) throw std::invalid_argument(fmt::format("goal-labels: --limit {} is < 0", o.limit));
+  if (o.random_starts < 0 || o.random_starts > 1000)
+    throw std::invalid_argument(fmt::format("goal-labels: --random-starts {} is outside 0..1000", o.random_starts));
+  rl::GoalLabelConfig config;
+  config.env.target_exposure = o.target;
+  config.env.max_steps = o.max_steps;
+  config.decision_stride = o.decision_stride;
+  config.goals.max_moves = o.goal_max_moves;
+  rl::validate_goal_label_config(config);
+  maps::MapSet set = maps::read_nonempty_map_set(o.maps);
+  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
+    set.maps.resize(static_cast<std::size_t>(o.limit));
+
+  // Resume: episodes already in the file are skipped; a line torn by a stop mid-write is cut off.
+  std::set<std::pair<int, int>> done_episodes;
+  std::size_t kept = 0;
+  if (std::filesystem::exists(o.out)) {
+    bool torn = false;
+    const std::vector<rl::GoalLabelRecord> old = rl::read_goal_labels(o.out, true, &torn);
+    rl::check_goal_label_maps(old, set.maps, o.out);
+    for (const rl::GoalLabelRecord& r : old) done_episodes.emplace(r.map_index, r.episode);
+    kept = old.size();
+    if (torn) {
+      std::string text;
+      for (const rl::GoalLabelRecord& r : old) text += rl::goal_label_line(r) + "\n";
+      write_file_atomically(o.out, text);
+      spdlog::warn("{}: the last line was torn (a stopped run); cut it off", o.out);
+    }
+  }
+  std::vector<std::pair<std::size_t, int>> todo;
+  for (std::size_t m = 0; m < set.maps.size(); ++m)
+    for (int e = 0; e <= o.random_starts; ++e)
+      if (!done_episodes.contains({static_cast<int>(m), e})) todo.emplace_back(m, e);
+  spdlog::info(
+      "goal labels on {} maps of {} at target {:.0f}%: {} episodes per map (map start + {} random), every {} "
+      "decision(s) labelled with ranks 0-7; {} episodes to do{}",
+      set.maps.size(), o.maps, 100 * o.target, o.random_starts + 1, o.random_starts, o.decision_stride, todo.size(),
+      kept > 0 ? fmt::format(", {} labels already in {}", kept, o.out) : "");
+  std::ofstream out(o.out, std::ios::app | std::ios::binary);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", o.out));
+  std::mutex write_mutex;
+  std::atomic<std::size_t> next{0}, done{0}, labels{0};
+  std::exception_ptr failure;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < todo.size(); i = next++) {
+      const auto [m, e] = todo[i];
+      try {
+        const Map& map = set.maps[m];
+        const int phase =
+            static_cast<int>((m + static_cast<std::size_t>(e)) % static_cast<std::size_t>(o.decision_stride));
+        const std::vector<rl::GoalLabel> got = rl::goal_labels(map, episode_start(map, m, e, o.seed), config, phase);
+        std::string block;
+        for (const rl::GoalLabel& l : got)
+          block += rl::goal_label_line(rl::GoalLabelRecord{static_cast<int>(m), map.name, e, l}) + "\n";
+        {
+          const std::lock_guard<std::mutex> lock(write_mutex);
+          out << block;
+          out.flush();
+          if (!out) throw std::runtime_error(fmt::format("{}: write failed", o.out));
+        }
+        labels += got.size();
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(write_mutex);
+        if (!failure) failure = std::current_exception();
+        next = todo.size();  // the other workers stop after their episode; every line written stays
+        return;
+      }
+      const std::size_t d = ++done;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "[goal-labels] %zu/%zu episodes  %zu labels  elapsed %.0fs  eta %.0fs\n", d, todo.size(),
+                   labels.load(), s, s / static_cast<double>(d) * static_cast<double>(todo.size() - d));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(o.threads, static_cast<int>(todo.size())); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  spdlog::info("wrote {} labels ({} in all) to {}", labels.load(), kept + labels.load(), o.out);
+  return 0;
+}
+
 }  // namespace
+
+void add_goal_labels_command(CLI::App& app, CommandTable& table) {
+  auto o = std::make_shared<LabelOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "goal-labels",
+      "teacher labels for the goal action space: every rank's outcome at the planner's decisions (true map)");
+  cmd->add_option("--maps", o->maps, "map-set file (training maps)")->required();
+  cmd->add_option("--out", o->out, "label file (JSON lines; an existing one is resumed)")->required();
+  cmd->add_option("--target", o->target, "target exposure in (0, 1]")->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
+  cmd->add_option("--decision-stride", o->decision_stride, "label every Nth decision of an episode")
+      ->capture_default_str();
+  cmd->add_option("--goal-max-moves", o->goal_max_moves, "moves a decision walks towards its goal at most")
+      ->capture_default_str();
+  cmd->add_option("--random-starts", o->random_starts,
+                  "episodes per map from seeded random free cells, besides the map's start")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the random starts")->capture_default_str();
+  cmd->add_option("--limit", o->limit, "use only the first N maps");
+  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  table.add(cmd, [o] { return run_labels(*o); });
+}
 
 void add_goal_headroom_command(CLI::App& app, CommandTable& table) {
   auto o = std::make_shared<HeadroomOptions>();

@@ -16,6 +16,7 @@ void register_commands(CLI::App& app, CommandTable& table) {
   add_eval_command(app, table);
   add_tune_frontier_command(app, table);
   add_goal_headroom_command(app, table);
+  add_goal_labels_command(app, table);
   add_train_command(app, table);
   add_plot_curve_command(app, table);
   add_launch_command(app, table);

@@ -28,6 +28,7 @@ void add_maps_command(CLI::App& app, CommandTable& table);           // tools/cm
 void add_eval_command(CLI::App& app, CommandTable& table);           // tools/cmd_eval.cpp
 void add_tune_frontier_command(CLI::App& app, CommandTable& table);  // tools/cmd_tune_frontier.cpp
 void add_goal_headroom_command(CLI::App& app, CommandTable& table);  // tools/cmd_goal_headroom.cpp
+void add_goal_labels_command(CLI::App& app, CommandTable& table);    // tools/cmd_goal_headroom.cpp
 void add_train_command(CLI::App& app, CommandTable& table);          // tools/cmd_train.cpp
 void add_plot_curve_command(CLI::App& app, CommandTable& table);     // tools/cmd_plot.cpp
 void add_launch_command(CLI::App& app, CommandTable& table);         // tools/cmd_launch.cpp

@@ -1,4 +1,5 @@
 // `surveyor goal-headroom` end to end on a tiny d2 set, and its bad inputs.
+#include <algorithm>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -49,6 +50,80 @@ TEST(GoalHeadroomCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "goal-headroom --maps " + set + " --goal-max-moves 0", "max_moves 0 must be >= 1");
   expect_cli_failure(dir, "goal-headroom --maps " + set + " --threads 0", "--threads 0");
   expect_cli_failure(dir, "goal-headroom --maps " + set + " --limit -2", "--limit -2");
+}
+
+}  // namespace
+}  // namespace surveyor
+
+namespace surveyor {
+namespace {
+
+// An L-shaped HouseExpo floor (8 x 6 m at 0.25 m: a few hundred cells), imported as a one-map set.
+std::string small_map_set(const testing::TempDir& dir) {
+  const auto json = dir.write("l.json", R"({"id": "l-floor", "verts": [[0,0],[8,0],[8,3],[4,3],[4,6],[0,6]]})");
+  const std::string set = dir.file("l.maps").string();
+  const auto r = testing::run_surveyor(dir, "maps import --format houseexpo " + json.string() + " --out " + set);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return set;
+}
+
+std::size_t line_count(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(GoalLabelsCli, WritesLabelsAndResumesWithoutRedoingOrLosingAnEpisode) {
+  testing::TempDir dir;
+  const std::string set = small_map_set(dir);
+  const std::string out = dir.file("labels.jsonl").string();
+  const std::string args =
+      "goal-labels --maps " + set + " --out " + out + " --target 0.9 --decision-stride 3 --random-starts 1";
+  const auto first = testing::run_surveyor(dir, args);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string written = read_file(out);
+  ASSERT_GT(line_count(written), 0U);
+  for (std::size_t begin = 0; begin < written.size();) {
+    const std::size_t end = written.find('\n', begin);
+    const auto j = nlohmann::json::parse(written.substr(begin, end - begin));
+    EXPECT_EQ(j.at("map_id"), "l-floor");
+    EXPECT_EQ(j.at("steps").size(), 8U);
+    begin = end + 1;
+  }
+  // Again: both episodes are in the file, nothing is redone.
+  const auto again = testing::run_surveyor(dir, args);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("0 episodes to do"), std::string::npos) << again.output;
+  EXPECT_EQ(read_file(out), written);
+  // A run stopped mid-line: the torn line is cut off, the complete ones are kept and nothing is redone.
+  write_file_atomically(out, written + written.substr(0, 30));
+  const auto torn = testing::run_surveyor(dir, args);
+  ASSERT_EQ(torn.exit_code, 0) << torn.output;
+  EXPECT_NE(torn.output.find("the last line was torn"), std::string::npos) << torn.output;
+  EXPECT_EQ(read_file(out), written);
+}
+
+TEST(GoalLabelsCli, BadInputsExitOneNamingTheProblem) {
+  testing::TempDir dir;
+  const std::string set = small_map_set(dir);
+  const std::string out = " --out " + dir.file("labels.jsonl").string();
+  testing::expect_cli_failure(dir, "goal-labels --maps " + dir.file("missing.maps").string() + out, "missing.maps");
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + out + " --target 0", "--target 0");
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + out + " --decision-stride 0",
+                              "decision_stride 0 must be >= 1");
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + out + " --random-starts -1", "--random-starts -1");
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + out + " --threads 99", "--threads 99");
+  // An existing label file of another map set is not appended to.
+  const std::string other =
+      dir.write(
+             "other.jsonl",
+             std::string(
+                 R"({"map_index":0,"map_id":"elsewhere","episode":0,"start":0,"moves":"","steps":[1,1,1,1,1,1,1,1],"success":[true,true,true,true,true,true,true,true],"exposure":[1,1,1,1,1,1,1,1]})") +
+                 "\n")
+          .string();
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + " --out " + other,
+                              "label 1 is on map 'elsewhere', but map 0 of the map set is 'l-floor'");
+  const std::string garbage = dir.write("garbage.jsonl", "[1, 2]\n").string();
+  testing::expect_cli_failure(dir, "goal-labels --maps " + set + " --out " + garbage,
+                              "garbage.jsonl:1: not a goal label");
 }
 
 }  // namespace
