@@ -12,6 +12,20 @@
 #include "common/grid/moves.hpp"
 
 namespace surveyor::planning {
+namespace {
+
+// f(n) for each in-bounds 4-neighbour n of cell c (index y * w + x) of a w x h grid, in the order +x, -x,
+// +y, -y: the floods of rooms, door segments and unknown space share it.
+template <typename F>
+void for_each_4_neighbour(int c, int w, int h, F&& f) {
+  const int x = c % w, y = c / w;
+  if (x + 1 < w) f(c + 1);
+  if (x > 0) f(c - 1);
+  if (y + 1 < h) f(c + w);
+  if (y > 0) f(c - w);
+}
+
+}  // namespace
 
 FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config), lambda_(config.lambda) {
   if (!(config.lambda >= 0.0))
@@ -267,8 +281,6 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
   }
   // Regions: 4-connected reachable non-door cells (a door spans its gap, so every way across it passes a
   // door cell), seeded in order of distance, so a region's seed is its nearest cell.
-  static constexpr int kDx[4] = {1, -1, 0, 0};
-  static constexpr int kDy[4] = {0, 0, 1, -1};
   region_near_.clear();
   for (const int seed : field_.order()) {
     const auto ss = static_cast<std::size_t>(seed);
@@ -278,17 +290,12 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
     region_[ss] = id;
     queue_.assign(1, seed);
     for (std::size_t head = 0; head < queue_.size(); ++head) {
-      const int c = queue_[head];
-      for (int a = 0; a < 4; ++a) {
-        const int x = c % w + kDx[a];
-        const int y = c / w + kDy[a];
-        if (x < 0 || y < 0 || x >= w || y >= h) continue;
-        const int n = y * w + x;
+      for_each_4_neighbour(queue_[head], w, h, [&](int n) {
         const auto ns = static_cast<std::size_t>(n);
-        if (region_[ns] >= 0 || door_[ns] != 0 || field_.distance(n) == DistanceField::kUnreachable) continue;
+        if (region_[ns] >= 0 || door_[ns] != 0 || field_.distance(n) == DistanceField::kUnreachable) return;
         region_[ns] = id;
         queue_.push_back(n);
-      }
+      });
     }
   }
   const auto regions = region_near_.size();
@@ -303,12 +310,7 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
     seen[static_cast<std::size_t>(seed)] = 2;
     queue_.assign(1, seed);
     for (std::size_t head = 0; head < queue_.size(); ++head) {
-      const int c = queue_[head];
-      for (int a = 0; a < 4; ++a) {
-        const int x = c % w + kDx[a];
-        const int y = c / w + kDy[a];
-        if (x < 0 || y < 0 || x >= w || y >= h) continue;
-        const int n = y * w + x;
+      for_each_4_neighbour(queue_[head], w, h, [&](int n) {
         const auto ns = static_cast<std::size_t>(n);
         if (seen[ns] == 1) {
           seen[ns] = 2;
@@ -317,7 +319,7 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
           region_last_segment_[static_cast<std::size_t>(r)] = segment;
           ++region_doors_[static_cast<std::size_t>(r)];
         }
-      }
+      });
     }
     ++segment;
   }
@@ -406,19 +408,13 @@ void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
   // Unknown cells: flooded 4-connected through unknown space from the frontier, so each belongs to the
   // cluster it is nearest to (ties to the earlier, nearer cluster).
   queue_.clear();
-  static constexpr int kDx[4] = {1, -1, 0, 0};
-  static constexpr int kDy[4] = {0, 0, 1, -1};
   auto claim_unknown_neighbours = [&](int c, int id) {
-    for (int a = 0; a < 4; ++a) {
-      const int x = c % w + kDx[a];
-      const int y = c / w + kDy[a];
-      if (x < 0 || y < 0 || x >= w || y >= h) continue;
-      const int u = y * w + x;
+    for_each_4_neighbour(c, w, h, [&](int u) {
       if (k.is_unknown(u) && at(u) == -1) {
         at(u) = id;
         queue_.push_back(u);
       }
-    }
+    });
   };
   for (int id = 0; id < static_cast<int>(clusters_.size()); ++id) {
     for (const int f : clusters_[static_cast<std::size_t>(id)]) claim_unknown_neighbours(f, id);
