@@ -15,6 +15,7 @@
 #include "common/nn/optim/adam.hpp"
 #include "common/nn/optim/grad_clip.hpp"
 #include "common/planning/frontier_planner.hpp"
+#include "common/predict/dataset.hpp"
 #include "common/rl/gae.hpp"
 #include "common/rl/goal_label_file.hpp"
 #include "common/rl/vec_env.hpp"
@@ -201,6 +202,10 @@ ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& 
                     demos.observation_size, policy.observation().bytes()));
   }
   const bool labels = !demos.costs.empty();
+  // A goal rank means the same in a mirrored or turned world, so label states may be seen under any of the
+  // square's 8 symmetries (the image is square and agent-centred; the goal channels turn with it).
+  const bool symmetries = labels && config.bc_label_symmetries;
+  const int side = policy.observation().output;
   std::vector<std::size_t> fit, held_out;
   for (std::size_t i = 0; i < demos.size(); ++i) (labels && demos.validation[i] ? held_out : fit).push_back(i);
   if (fit.empty()) throw std::invalid_argument("train_imitation: every labelled state is held out");
@@ -224,7 +229,14 @@ ImitationMetrics train_imitation(const PpoConfig& config, const Demonstrations& 
     std::size_t seen = 0;
     for (std::size_t start = 0; start + minibatch <= total; start += minibatch) {
       for (std::size_t k = 0; k < minibatch; ++k) {
-        std::memcpy(mb_obs.data() + k * obs, demos.observations.data() + order[start + k] * obs, obs);
+        const std::span<const std::uint8_t> src(demos.observations.data() + order[start + k] * obs, obs);
+        const std::span<std::uint8_t> dst(mb_obs.data() + k * obs, obs);
+        if (symmetries) {
+          predict::apply_symmetry(src, side, side, static_cast<int>(rng.next() % predict::kSymmetries), dst,
+                                  policy.observation().channels());
+        } else {
+          std::copy(src.begin(), src.end(), dst.begin());
+        }
       }
       const nn::Tensor& head = policy.model().forward(mb_obs, static_cast<int>(minibatch));
       logits.assign(head.values().begin(), head.values().end());

@@ -79,6 +79,7 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("bc_labels", &c.bc_labels, "imitation warm start from a goal-labels file (goal actions; \"\" = off)");
   t.add("bc_label_temperature", &c.bc_label_temperature, "goal labels: soft-target temperature, steps");
   t.add("bc_label_margin", &c.bc_label_margin, "goal labels: steps a deviation must save over the planner");
+  t.add("bc_label_symmetries", &c.bc_label_symmetries, "goal labels: fit under random flips / quarter turns");
   t.add("threads", &c.threads, "NN threads of the learner");
   t.add("checkpoint_every", &c.checkpoint_every, "updates between checkpoints (0 = end only)");
   t.add("keep_checkpoints", &c.keep_checkpoints, "periodic checkpoints kept");

@@ -75,6 +75,7 @@ struct PpoConfig {
   std::string bc_labels;              // "" = off; else bc_steps must be 0
   double bc_label_temperature = 2.0;  // steps; > 0
   double bc_label_margin = 1.0;       // steps; >= 0
+  bool bc_label_symmetries = false;   // fit each state under a random flip / quarter turn of its image
   // Engineering.
   int threads = 2;                 // NN threads of the learner
   int checkpoint_every = 20;       // updates between checkpoints (0 = only at the end)

@@ -267,12 +267,16 @@ std::pair<int, int> symmetric_size(int width, int height, int s) {
   return (s & 1) != 0 ? std::pair{height, width} : std::pair{width, height};
 }
 
-void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out) {
-  if (s < 0 || s >= kSymmetries || in.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) ||
+void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out,
+                    int channels) {
+  if (s < 0 || s >= kSymmetries || channels < 1 ||
+      in.size() !=
+          static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels) ||
       out.size() != in.size()) {
-    throw std::invalid_argument(fmt::format("apply_symmetry: symmetry {} of {}x{} with {} cells in, {} out", s, width,
-                                            height, in.size(), out.size()));
+    throw std::invalid_argument(fmt::format("apply_symmetry: symmetry {} of {}x{}x{} with {} bytes in, {} out", s,
+                                            width, height, channels, in.size(), out.size()));
   }
+  const auto c = static_cast<std::size_t>(channels);
   const int turns = s & 3;
   const bool flip = (s & 4) != 0;
   for (int y = 0; y < height; ++y) {
@@ -287,7 +291,8 @@ void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int
         tx = nx;
         std::swap(w, h);
       }
-      out[static_cast<std::size_t>(ty * w + tx)] = in[static_cast<std::size_t>(y * width + x)];
+      std::copy_n(in.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y * width + x) * c), c,
+                  out.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(ty * w + tx) * c));
     }
   }
 }

@@ -80,7 +80,9 @@ void write_samples(const std::filesystem::path& path, const std::string& key, st
 inline constexpr int kSymmetries = 8;
 // Width and height after symmetry s.
 [[nodiscard]] std::pair<int, int> symmetric_size(int width, int height, int s);
-// out (symmetric_size) = symmetry s of the width x height grid `in`.
-void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out);
+// out (symmetric_size) = symmetry s of the width x height grid `in`, `channels` bytes per cell (interleaved, as
+// an observation image's [y][x][c]).
+void apply_symmetry(std::span<const std::uint8_t> in, int width, int height, int s, std::span<std::uint8_t> out,
+                    int channels = 1);
 
 }  // namespace surveyor::predict

@@ -212,11 +212,15 @@ TEST(GoalLabelImitation, TheCloneComesToPreferTheCheapestRankAndReportsItsHeldOu
   EXPECT_TRUE(demos.returns.empty());
   EXPECT_TRUE(std::all_of(demos.actions.begin(), demos.actions.end(), [](int a) { return a == 3; }));
   EXPECT_NE(std::find(demos.validation.begin(), demos.validation.end(), true), demos.validation.end());
-  auto policy = make_policy(c, 1);
-  const ImitationMetrics m = train_imitation(c, demos, *policy, 1);
-  EXPECT_GT(m.accuracy, 0.9);
-  EXPECT_NEAR(m.training_gain, -20.0, 2.0);  // greedy takes rank 3, 20 steps cheaper than rank 0
-  EXPECT_NEAR(m.validation_gain, -20.0, 2.0);
+  for (const bool symmetries : {false, true}) {  // the rank does not turn with the image
+    PpoConfig cs = c;
+    cs.bc_label_symmetries = symmetries;
+    auto policy = make_policy(cs, 1);
+    const ImitationMetrics m = train_imitation(cs, demos, *policy, 1);
+    EXPECT_GT(m.accuracy, 0.9) << "symmetries " << symmetries;
+    EXPECT_NEAR(m.training_gain, -20.0, 2.0) << "symmetries " << symmetries;  // rank 3: 20 steps cheaper than 0
+    EXPECT_NEAR(m.validation_gain, -20.0, 2.0) << "symmetries " << symmetries;
+  }
 }
 
 TEST(GoalLabelImitation, BadLabelFilesAndSettingsAreRefusedWithTheirNames) {

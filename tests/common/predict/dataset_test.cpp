@@ -10,6 +10,7 @@
 #include "common/predict/dataset.hpp"
 #include "common/predict/evaluate.hpp"
 #include "common/util/atomic_file.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace surveyor::predict {
@@ -179,8 +180,22 @@ TEST(Symmetry, EightDistinctImagesQuarterTurnsCycleAndSizesSwap) {
   }
   EXPECT_EQ(x, g);
   std::vector<std::uint8_t> small(5);
-  EXPECT_THROW(apply_symmetry(g, 3, 2, 1, small), std::invalid_argument);
-  EXPECT_THROW(apply_symmetry(g, 3, 2, 8, turned), std::invalid_argument);
+  EXPECT_EQ(surveyor::testing::error_of<std::invalid_argument>([&] { apply_symmetry(g, 3, 2, 1, small); }),
+            "apply_symmetry: symmetry 1 of 3x2x1 with 6 bytes in, 5 out");
+  EXPECT_EQ(surveyor::testing::error_of<std::invalid_argument>([&] { apply_symmetry(g, 3, 2, 8, turned); }),
+            "apply_symmetry: symmetry 8 of 3x2x1 with 6 bytes in, 6 out");
+  EXPECT_EQ(surveyor::testing::error_of<std::invalid_argument>([&] { apply_symmetry(g, 3, 2, 1, turned, 0); }),
+            "apply_symmetry: symmetry 1 of 3x2x0 with 6 bytes in, 6 out");
+}
+
+TEST(Symmetry, ACellsChannelsMoveTogether) {
+  // The 3 x 2 grid above with two interleaved channels per cell (v, 10 v), as an observation image's.
+  const std::vector<std::uint8_t> g{1, 10, 2, 20, 3, 30, 4, 40, 5, 50, 6, 60};
+  std::vector<std::uint8_t> turned(12);
+  apply_symmetry(g, 3, 2, 1, turned, 2);
+  EXPECT_EQ(turned, (std::vector<std::uint8_t>{4, 40, 1, 10, 5, 50, 2, 20, 6, 60, 3, 30}));
+  std::vector<std::uint8_t> odd(11);
+  EXPECT_THROW(apply_symmetry(std::span(g).first(11), 3, 2, 1, odd, 2), std::invalid_argument);
 }
 
 }  // namespace
