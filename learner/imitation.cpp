@@ -59,6 +59,9 @@ Demonstrations label_demonstrations(const PpoConfig& config, const std::vector<M
   const std::vector<rl::GoalLabelRecord> records = rl::read_goal_labels(config.bc_labels);
   if (records.empty()) throw std::runtime_error(fmt::format("{}: no goal labels in the file", config.bc_labels));
   rl::check_goal_label_maps(records, maps, config.bc_labels);
+  rl::check_goal_label_settings(records,
+                                rl::GoalLabelSettings{config.target_exposure, config.max_steps, config.goal_max_moves},
+                                config.bc_labels);
   constexpr int kBatch = 64;  // states replayed together
   rl::VecEnv envs(vec_env_config(config, kBatch, config.seed), maps);
   Demonstrations d;

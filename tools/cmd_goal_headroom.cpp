@@ -183,6 +183,7 @@ int run_labels(const LabelOptions& o) {
     bool torn = false;
     const std::vector<rl::GoalLabelRecord> old = rl::read_goal_labels(o.out, true, &torn);
     rl::check_goal_label_maps(old, set.maps, o.out);
+    rl::check_goal_label_settings(old, rl::goal_label_settings(config), o.out);
     for (const rl::GoalLabelRecord& r : old) done_episodes.emplace(r.map_index, r.episode);
     kept = old.size();
     if (torn) {
@@ -203,6 +204,7 @@ int run_labels(const LabelOptions& o) {
       kept > 0 ? fmt::format(", {} labels already in {}", kept, o.out) : "");
   std::ofstream out(o.out, std::ios::app | std::ios::binary);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", o.out));
+  const rl::GoalLabelSettings settings = rl::goal_label_settings(config);
   std::mutex write_mutex;
   std::atomic<std::size_t> next{0}, done{0}, labels{0};
   std::exception_ptr failure;
@@ -217,7 +219,7 @@ int run_labels(const LabelOptions& o) {
         const std::vector<rl::GoalLabel> got = rl::goal_labels(map, episode_start(map, m, e, o.seed), config, phase);
         std::string block;
         for (const rl::GoalLabel& l : got)
-          block += rl::goal_label_line(rl::GoalLabelRecord{static_cast<int>(m), map.name, e, l}) + "\n";
+          block += rl::goal_label_line(rl::GoalLabelRecord{static_cast<int>(m), map.name, e, l, settings}) + "\n";
         {
           const std::lock_guard<std::mutex> lock(write_mutex);
           out << block;

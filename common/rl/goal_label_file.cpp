@@ -17,6 +17,9 @@ GoalLabelRecord parse_record(const std::string& line) {
   r.map_id = j.at("map_id").get<std::string>();
   r.episode = j.at("episode").get<int>();
   r.label.start_cell = j.at("start").get<int>();
+  r.settings.target = j.at("target").get<double>();
+  r.settings.max_steps = j.at("max_steps").get<int>();
+  r.settings.goal_max_moves = j.at("goal_max_moves").get<int>();
   if (r.map_index < 0) throw std::invalid_argument(fmt::format("map_index {} is < 0", r.map_index));
   if (r.episode < 0) throw std::invalid_argument(fmt::format("episode {} is < 0", r.episode));
   if (r.label.start_cell < 0) throw std::invalid_argument(fmt::format("start {} is < 0", r.label.start_cell));
@@ -47,6 +50,24 @@ GoalLabelRecord parse_record(const std::string& line) {
 
 }  // namespace
 
+GoalLabelSettings goal_label_settings(const GoalLabelConfig& config) {
+  return GoalLabelSettings{config.env.target_exposure, config.env.max_steps, config.goals.max_moves};
+}
+
+std::string describe(const GoalLabelSettings& s) {
+  return fmt::format("target {}, max_steps {}, goal_max_moves {}", s.target, s.max_steps, s.goal_max_moves);
+}
+
+void check_goal_label_settings(const std::vector<GoalLabelRecord>& records, const GoalLabelSettings& expected,
+                               const std::string& source) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (records[i].settings != expected) {
+      throw std::runtime_error(fmt::format("{}: label {} was measured with {}, not {}", source, i + 1,
+                                           describe(records[i].settings), describe(expected)));
+    }
+  }
+}
+
 std::string goal_label_line(const GoalLabelRecord& record) {
   std::string moves;
   moves.reserve(record.label.moves.size());
@@ -64,7 +85,10 @@ std::string goal_label_line(const GoalLabelRecord& record) {
                          {"moves", moves},
                          {"steps", steps},
                          {"success", success},
-                         {"exposure", exposure}};
+                         {"exposure", exposure},
+                         {"target", record.settings.target},
+                         {"max_steps", record.settings.max_steps},
+                         {"goal_max_moves", record.settings.goal_max_moves}};
   return j.dump();
 }
 

@@ -4,11 +4,12 @@
 // skipping the episodes already in the file.
 //
 //   {"map_index":3,"map_id":"d1-s1-00003","episode":1,"start":1234,"moves":"0123...",
-//    "steps":[8 ints],"success":[8 bools],"exposure":[8 floats]}
+//    "steps":[8 ints],"success":[8 bools],"exposure":[8 floats],"target":0.98,"max_steps":400,"goal_max_moves":16}
 //
 // map_index / map_id: the map in the label run's map set (checked against the maps a reader trains on);
 // episode: 0 from the map's start, k >= 1 the k-th seeded random start; moves: digits 0-7 from the start to
-// the decision state; steps / success / exposure: rl::GoalOutcome per rank 0..7.
+// the decision state; steps / success / exposure: rl::GoalOutcome per rank 0..7; target / max_steps /
+// goal_max_moves: the task and decisions the outcomes were measured with (a reader checks they are its own).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,11 +19,23 @@
 
 namespace surveyor::rl {
 
+// What a label's outcomes depend on besides the state.
+struct GoalLabelSettings {
+  double target = 0.98;
+  int max_steps = 400;
+  int goal_max_moves = 16;
+  bool operator==(const GoalLabelSettings&) const = default;
+};
+[[nodiscard]] GoalLabelSettings goal_label_settings(const GoalLabelConfig& config);
+// "target 0.98, max_steps 400, goal_max_moves 16"
+[[nodiscard]] std::string describe(const GoalLabelSettings& settings);
+
 struct GoalLabelRecord {
   int map_index = 0;
   std::string map_id;
   int episode = 0;
   GoalLabel label;
+  GoalLabelSettings settings;
 };
 
 // One line (no newline).
@@ -36,5 +49,8 @@ struct GoalLabelRecord {
 // `maps` (labels made on another map set); replaying the moves (rl::VecEnv::restore) checks the rest.
 void check_goal_label_maps(const std::vector<GoalLabelRecord>& records, const std::vector<Map>& maps,
                            const std::string& source);
+// Throws std::runtime_error naming `source` and the first record measured with other settings than `expected`.
+void check_goal_label_settings(const std::vector<GoalLabelRecord>& records, const GoalLabelSettings& expected,
+                               const std::string& source);
 
 }  // namespace surveyor::rl

@@ -98,6 +98,7 @@ GoalLabelRecord sample_record() {
   r.episode = 2;
   r.label.start_cell = 26;
   r.label.moves = {0, 7, 3};
+  r.settings = GoalLabelSettings{0.85, 250, 12};
   for (int k = 0; k < kGoalActions; ++k)
     r.label.outcomes[static_cast<std::size_t>(k)] =
         GoalOutcome{10 + k, k % 2 == 0, 0.5F + 0.0625F * static_cast<float>(k)};
@@ -116,6 +117,7 @@ TEST(GoalLabelFile, RoundTripsAndNamesTheFileLineAndFieldOfABadRecord) {
   EXPECT_EQ(back[1].episode, 2);
   EXPECT_EQ(back[1].label.start_cell, 26);
   EXPECT_EQ(back[1].label.moves, r.label.moves);
+  EXPECT_EQ(back[1].settings, r.settings);
   for (std::size_t k = 0; k < kGoalActions; ++k) {
     EXPECT_EQ(back[1].label.outcomes[k].steps, r.label.outcomes[k].steps);
     EXPECT_EQ(back[1].label.outcomes[k].success, r.label.outcomes[k].success);
@@ -163,6 +165,12 @@ TEST(GoalLabelFile, LabelsOfAnotherMapSetAreRefused) {
   r.map_index = 0;
   EXPECT_EQ(error_of([&] { check_goal_label_maps({r}, maps, "labels.jsonl"); }),
             "labels.jsonl: label 1 is on map 'm1', but map 0 of the map set is 'm0'");
+  check_goal_label_settings({r}, GoalLabelSettings{0.85, 250, 12}, "labels.jsonl");  // fits
+  EXPECT_EQ(error_of([&] {
+              check_goal_label_settings({r, r}, GoalLabelSettings{0.85, 250, 16}, "labels.jsonl");
+            }),
+            "labels.jsonl: label 1 was measured with target 0.85, max_steps 250, goal_max_moves 12, not target 0.85, "
+            "max_steps 250, goal_max_moves 16");
 }
 
 }  // namespace
@@ -200,7 +208,9 @@ TEST(GoalLabelImitation, TheCloneComesToPreferTheCheapestRankAndReportsItsHeldOu
         const int base = static_cast<int>(l.moves.size()) + 100;
         l.outcomes[k] = rl::GoalOutcome{k == 3 ? base : base + 20, true, 0.96F};
       }
-      text += rl::goal_label_line(rl::GoalLabelRecord{m, maps[static_cast<std::size_t>(m)].name, 0, l}) + "\n";
+      text += rl::goal_label_line(rl::GoalLabelRecord{m, maps[static_cast<std::size_t>(m)].name, 0, l,
+                                                      rl::goal_label_settings(rl::label_config(1))}) +
+              "\n";
     }
   }
   write_file_atomically(path, text);
@@ -230,13 +240,19 @@ TEST(GoalLabelImitation, BadLabelFilesAndSettingsAreRefusedWithTheirNames) {
   write_file_atomically(path, "");
   EXPECT_EQ(error_of([&] { (void)label_demonstrations(label_ppo_config(path), maps); }),
             path + ": no goal labels in the file");
-  rl::GoalLabelRecord r{0, "m0", 0, {}};
+  rl::GoalLabelRecord r{0, "m0", 0, {}, rl::goal_label_settings(rl::label_config(1))};
   r.label.start_cell = maps[0].start.y * maps[0].width + maps[0].start.x;
   r.label.moves = std::vector<std::uint8_t>(300, 6);  // max_steps moves: the episode is over at this state
   for (rl::GoalOutcome& o : r.label.outcomes) o = rl::GoalOutcome{300, false, 0.5F};
   write_file_atomically(path, rl::goal_label_line(r) + "\n");
   const std::string replay = error_of([&] { (void)label_demonstrations(label_ppo_config(path), maps); });
   EXPECT_NE(replay.find(path + ": labels 1-1 do not replay on their maps"), std::string::npos) << replay;
+  PpoConfig at_85 = label_ppo_config(path);  // labels measured for another task are not this one's
+  at_85.target_exposure = 0.85;
+  EXPECT_EQ(error_of([&] { (void)label_demonstrations(at_85, maps); }),
+            path +
+                ": label 1 was measured with target 0.95, max_steps 300, goal_max_moves 8, not target 0.85, "
+                "max_steps 300, goal_max_moves 8");
 
   // Without the maps (surveyor-learner started without --maps) neither warm start can run.
   const std::string no_maps =

@@ -99,6 +99,11 @@ TEST(GoalLabelsCli, WritesLabelsAndResumesWithoutRedoingOrLosingAnEpisode) {
   ASSERT_EQ(torn.exit_code, 0) << torn.output;
   EXPECT_NE(torn.output.find("the last line was torn"), std::string::npos) << torn.output;
   EXPECT_EQ(read_file(out), written);
+  // Resuming with another task would mix labels of two tasks in one file: refused, the file untouched.
+  testing::expect_cli_failure(dir, args + " --goal-max-moves 8",
+                              "label 1 was measured with target 0.9, max_steps 400, goal_max_moves 16, not target 0.9, "
+                              "max_steps 400, goal_max_moves 8");
+  EXPECT_EQ(read_file(out), written);
 }
 
 TEST(GoalLabelsCli, BadInputsExitOneNamingTheProblem) {
@@ -116,7 +121,7 @@ TEST(GoalLabelsCli, BadInputsExitOneNamingTheProblem) {
       dir.write(
              "other.jsonl",
              std::string(
-                 R"({"map_index":0,"map_id":"elsewhere","episode":0,"start":0,"moves":"","steps":[1,1,1,1,1,1,1,1],"success":[true,true,true,true,true,true,true,true],"exposure":[1,1,1,1,1,1,1,1]})") +
+                 R"({"map_index":0,"map_id":"elsewhere","episode":0,"start":0,"moves":"","steps":[1,1,1,1,1,1,1,1],"success":[true,true,true,true,true,true,true,true],"exposure":[1,1,1,1,1,1,1,1],"target":0.98,"max_steps":400,"goal_max_moves":16})") +
                  "\n")
           .string();
   testing::expect_cli_failure(dir, "goal-labels --maps " + set + " --out " + other,
