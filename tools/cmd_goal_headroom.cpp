@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -31,49 +32,92 @@
 namespace surveyor::tools {
 namespace {
 
-struct HeadroomOptions {
+// What both commands' rollouts need: the maps, the task and how a goal decision is carried out.
+struct RolloutOptions {
   std::string maps;
   double target = 0.98;
   int max_steps = 400;
-  int stride = 20;
   int goal_max_moves = 16;
   int limit = 0;
   int threads = 2;
+};
+
+void add_rollout_options(CLI::App* cmd, RolloutOptions& o, const std::string& maps_help) {
+  cmd->add_option("--maps", o.maps, maps_help)->required();
+  cmd->add_option("--target", o.target, "target exposure in (0, 1]")->capture_default_str();
+  cmd->add_option("--max-steps", o.max_steps, "step limit")->capture_default_str();
+  cmd->add_option("--goal-max-moves", o.goal_max_moves, "moves a decision walks towards its goal at most")
+      ->capture_default_str();
+  cmd->add_option("--limit", o.limit, "use only the first N maps");
+  cmd->add_option("--threads", o.threads, "worker threads")->capture_default_str();
+}
+
+// Checks the options (messages start with `command`) and reads the maps.
+maps::MapSet load_rollout_maps(const RolloutOptions& o, const std::string& command) {
+  if (!(o.target > 0.0 && o.target <= 1.0))
+    throw std::invalid_argument(fmt::format("{}: --target {} is outside (0, 1]", command, o.target));
+  if (o.threads < 1 || o.threads > 64)
+    throw std::invalid_argument(fmt::format("{}: --threads {} is outside 1..64", command, o.threads));
+  if (o.limit < 0) throw std::invalid_argument(fmt::format("{}: --limit {} is < 0", command, o.limit));
+  maps::MapSet set = maps::read_nonempty_map_set(o.maps);
+  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
+    set.maps.resize(static_cast<std::size_t>(o.limit));
+  return set;
+}
+
+// work(i) for i in [0, n) on `threads` threads, a progress line on stderr after each (progress(done) is its
+// text before the timing). The first exception stops the other workers after their current item and is
+// rethrown here.
+void run_parallel(std::size_t n, int threads, const std::function<void(std::size_t)>& work,
+                  const std::function<std::string(std::size_t)>& progress) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        work(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+        return;
+      }
+      const std::size_t d = ++done;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "%s  elapsed %.0fs  eta %.0fs\n", progress(d).c_str(), s,
+                   s / static_cast<double>(d) * static_cast<double>(n - d));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < std::min<std::size_t>(static_cast<std::size_t>(threads), n); ++t)
+    pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+struct HeadroomOptions {
+  RolloutOptions rollout;
+  int stride = 20;
   std::string json_out;
 };
 
 int run_headroom(const HeadroomOptions& o) {
-  if (!(o.target > 0.0 && o.target <= 1.0))
-    throw std::invalid_argument(fmt::format("goal-headroom: --target {} is outside (0, 1]", o.target));
-  if (o.threads < 1 || o.threads > 64)
-    throw std::invalid_argument(fmt::format("goal-headroom: --threads {} is outside 1..64", o.threads));
-  if (o.limit < 0) throw std::invalid_argument(fmt::format("goal-headroom: --limit {} is < 0", o.limit));
+  const RolloutOptions& ro = o.rollout;
   rl::HeadroomConfig config;
-  config.env.target_exposure = o.target;
-  config.env.max_steps = o.max_steps;
+  config.env.target_exposure = ro.target;
+  config.env.max_steps = ro.max_steps;
   config.stride = o.stride;
-  config.goals.max_moves = o.goal_max_moves;
+  config.goals.max_moves = ro.goal_max_moves;
+  const maps::MapSet set = load_rollout_maps(ro, "goal-headroom");
   rl::validate_headroom_config(config);
-  maps::MapSet set = maps::read_nonempty_map_set(o.maps);
-  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
-    set.maps.resize(static_cast<std::size_t>(o.limit));
   spdlog::info("goal headroom on {} maps of {} at target {:.0f}%: a deviation every {} planner moves, ranks 1-7",
-               set.maps.size(), o.maps, 100 * o.target, o.stride);
+               set.maps.size(), ro.maps, 100 * ro.target, o.stride);
   std::vector<rl::HeadroomRecord> records(set.maps.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::size_t i = next++; i < set.maps.size(); i = next++) {
-      records[i] = rl::goal_headroom(set.maps[i], config);
-      const std::size_t d = ++done;
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "[goal-headroom] %zu/%zu maps  elapsed %.0fs  eta %.0fs\n", d, set.maps.size(), s,
-                   s / static_cast<double>(d) * static_cast<double>(set.maps.size() - d));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(o.threads, static_cast<int>(set.maps.size())); ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
+  run_parallel(
+      set.maps.size(), ro.threads, [&](std::size_t i) { records[i] = rl::goal_headroom(set.maps[i], config); },
+      [&](std::size_t d) { return fmt::format("[goal-headroom] {}/{} maps", d, set.maps.size()); });
 
   int planner_successes = 0, improved = 0, rescued = 0;
   long deviations = 0, better = 0;
@@ -109,10 +153,10 @@ int run_headroom(const HeadroomOptions& o) {
       n, planner_successes, kept, planner_successes, kept > 0 ? saved / kept : 0.0, rescued, n - planner_successes,
       better, deviations, deviations > 0 ? 100.0 * static_cast<double>(better) / static_cast<double>(deviations) : 0.0);
   if (!o.json_out.empty()) {
-    const nlohmann::json j{{"maps", o.maps},
-                           {"target", o.target},
+    const nlohmann::json j{{"maps", ro.maps},
+                           {"target", ro.target},
                            {"stride", o.stride},
-                           {"goal_max_moves", o.goal_max_moves},
+                           {"goal_max_moves", ro.goal_max_moves},
                            {"records", per_map},
                            {"summary",
                             {{"maps", n},
@@ -129,16 +173,11 @@ int run_headroom(const HeadroomOptions& o) {
 }
 
 struct LabelOptions {
-  std::string maps;
+  RolloutOptions rollout;
   std::string out;
-  double target = 0.98;
-  int max_steps = 400;
   int decision_stride = 4;
-  int goal_max_moves = 16;
   int random_starts = 1;
   std::uint64_t seed = 1;
-  int limit = 0;
-  int threads = 2;
 };
 
 // Episode `episode` of map `index`: 0 starts at the map's start, k >= 1 at a free cell drawn from a
@@ -159,22 +198,16 @@ Cell episode_start(const Map& map, std::size_t index, int episode, std::uint64_t
 }
 
 int run_labels(const LabelOptions& o) {
-  if (!(o.target > 0.0 && o.target <= 1.0))
-    throw std::invalid_argument(fmt::format("goal-labels: --target {} is outside (0, 1]", o.target));
-  if (o.threads < 1 || o.threads > 64)
-    throw std::invalid_argument(fmt::format("goal-labels: --threads {} is outside 1..64", o.threads));
-  if (o.limit < 0) throw std::invalid_argument(fmt::format("goal-labels: --limit {} is < 0", o.limit));
+  const RolloutOptions& ro = o.rollout;
   if (o.random_starts < 0 || o.random_starts > 1000)
     throw std::invalid_argument(fmt::format("goal-labels: --random-starts {} is outside 0..1000", o.random_starts));
   rl::GoalLabelConfig config;
-  config.env.target_exposure = o.target;
-  config.env.max_steps = o.max_steps;
+  config.env.target_exposure = ro.target;
+  config.env.max_steps = ro.max_steps;
   config.decision_stride = o.decision_stride;
-  config.goals.max_moves = o.goal_max_moves;
+  config.goals.max_moves = ro.goal_max_moves;
+  const maps::MapSet set = load_rollout_maps(ro, "goal-labels");
   rl::validate_goal_label_config(config);
-  maps::MapSet set = maps::read_nonempty_map_set(o.maps);
-  if (o.limit > 0 && static_cast<std::size_t>(o.limit) < set.maps.size())
-    set.maps.resize(static_cast<std::size_t>(o.limit));
 
   // Resume: episodes already in the file are skipped; a line torn by a stop mid-write is cut off.
   std::set<std::pair<int, int>> done_episodes;
@@ -200,19 +233,17 @@ int run_labels(const LabelOptions& o) {
   spdlog::info(
       "goal labels on {} maps of {} at target {:.0f}%: {} episodes per map (map start + {} random), every {} "
       "decision(s) labelled with ranks 0-7; {} episodes to do{}",
-      set.maps.size(), o.maps, 100 * o.target, o.random_starts + 1, o.random_starts, o.decision_stride, todo.size(),
+      set.maps.size(), ro.maps, 100 * ro.target, o.random_starts + 1, o.random_starts, o.decision_stride, todo.size(),
       kept > 0 ? fmt::format(", {} labels already in {}", kept, o.out) : "");
   std::ofstream out(o.out, std::ios::app | std::ios::binary);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", o.out));
   const rl::GoalLabelSettings settings = rl::goal_label_settings(config);
   std::mutex write_mutex;
-  std::atomic<std::size_t> next{0}, done{0}, labels{0};
-  std::exception_ptr failure;
-  const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::size_t i = next++; i < todo.size(); i = next++) {
-      const auto [m, e] = todo[i];
-      try {
+  std::atomic<std::size_t> labels{0};
+  run_parallel(
+      todo.size(), ro.threads,
+      [&](std::size_t i) {
+        const auto [m, e] = todo[i];
         const Map& map = set.maps[m];
         const int phase =
             static_cast<int>((m + static_cast<std::size_t>(e)) % static_cast<std::size_t>(o.decision_stride));
@@ -220,29 +251,15 @@ int run_labels(const LabelOptions& o) {
         std::string block;
         for (const rl::GoalLabel& l : got)
           block += rl::goal_label_line(rl::GoalLabelRecord{static_cast<int>(m), map.name, e, l, settings}) + "\n";
-        {
-          const std::lock_guard<std::mutex> lock(write_mutex);
-          out << block;
-          out.flush();
-          if (!out) throw std::runtime_error(fmt::format("{}: write failed", o.out));
-        }
+        const std::lock_guard<std::mutex> lock(write_mutex);  // whole episodes, so a resume skips whole ones
+        out << block;
+        out.flush();
+        if (!out) throw std::runtime_error(fmt::format("{}: write failed", o.out));
         labels += got.size();
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(write_mutex);
-        if (!failure) failure = std::current_exception();
-        next = todo.size();  // the other workers stop after their episode; every line written stays
-        return;
-      }
-      const std::size_t d = ++done;
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "[goal-labels] %zu/%zu episodes  %zu labels  elapsed %.0fs  eta %.0fs\n", d, todo.size(),
-                   labels.load(), s, s / static_cast<double>(d) * static_cast<double>(todo.size() - d));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(o.threads, static_cast<int>(todo.size())); ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      [&](std::size_t d) {
+        return fmt::format("[goal-labels] {}/{} episodes  {} labels", d, todo.size(), labels.load());
+      });
   spdlog::info("wrote {} labels ({} in all) to {}", labels.load(), kept + labels.load(), o.out);
   return 0;
 }
@@ -254,20 +271,14 @@ void add_goal_labels_command(CLI::App& app, CommandTable& table) {
   CLI::App* cmd = app.add_subcommand(
       "goal-labels",
       "teacher labels for the goal action space: every rank's outcome at the planner's decisions (true map)");
-  cmd->add_option("--maps", o->maps, "map-set file (training maps)")->required();
+  add_rollout_options(cmd, o->rollout, "map-set file (training maps)");
   cmd->add_option("--out", o->out, "label file (JSON lines; an existing one is resumed)")->required();
-  cmd->add_option("--target", o->target, "target exposure in (0, 1]")->capture_default_str();
-  cmd->add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
   cmd->add_option("--decision-stride", o->decision_stride, "label every Nth decision of an episode")
-      ->capture_default_str();
-  cmd->add_option("--goal-max-moves", o->goal_max_moves, "moves a decision walks towards its goal at most")
       ->capture_default_str();
   cmd->add_option("--random-starts", o->random_starts,
                   "episodes per map from seeded random free cells, besides the map's start")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the random starts")->capture_default_str();
-  cmd->add_option("--limit", o->limit, "use only the first N maps");
-  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   table.add(cmd, [o] { return run_labels(*o); });
 }
 
@@ -275,14 +286,8 @@ void add_goal_headroom_command(CLI::App& app, CommandTable& table) {
   auto o = std::make_shared<HeadroomOptions>();
   CLI::App* cmd = app.add_subcommand(
       "goal-headroom", "how many steps one goal decision other than the frontier planner's could save (true map)");
-  cmd->add_option("--maps", o->maps, "map-set file (training or tuning maps)")->required();
-  cmd->add_option("--target", o->target, "target exposure in (0, 1]")->capture_default_str();
-  cmd->add_option("--max-steps", o->max_steps, "step limit")->capture_default_str();
+  add_rollout_options(cmd, o->rollout, "map-set file (training or tuning maps)");
   cmd->add_option("--stride", o->stride, "planner moves between decision points")->capture_default_str();
-  cmd->add_option("--goal-max-moves", o->goal_max_moves, "moves a deviation walks towards its goal at most")
-      ->capture_default_str();
-  cmd->add_option("--limit", o->limit, "use only the first N maps");
-  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--json", o->json_out, "write per-map records and the summary");
   table.add(cmd, [o] { return run_headroom(*o); });
 }
