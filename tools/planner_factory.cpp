@@ -1,8 +1,10 @@
 #include "tools/planner_factory.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -18,10 +20,62 @@ namespace surveyor::tools {
 namespace {
 // How long a frontier+pred planner whose service did not answer plans without asking it again.
 constexpr std::chrono::milliseconds kServiceRetry{1000};
+constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 std::string predictor_run(const PlannerOptions& options) {
   return options.predictor_run.empty() ? std::string("default") : options.predictor_run;
+}
+
+double FrontierKnob::get(const planning::FrontierConfig& c) const {
+  return std::visit([&](auto f) { return static_cast<double>(c.*f); }, field);
+}
+
+void FrontierKnob::set(planning::FrontierConfig& c, double value) const {
+  std::visit(
+      [&](auto f) {
+        using T = std::remove_reference_t<decltype(c.*f)>;
+        c.*f = std::is_integral_v<T> ? static_cast<T>(std::lround(value)) : static_cast<T>(value);
+      },
+      field);
+}
+
+const std::vector<FrontierKnob>& frontier_knobs() {
+  using C = planning::FrontierConfig;
+  static const std::vector<FrontierKnob> knobs{
+      {"tour-cluster-size", "tour-cluster-sizes", "tour_cluster_size",
+       "head for the first frontier cluster of a global tour, clusters of at most N cells (0 = off)",
+       &C::tour_cluster_size, 0},
+      {"tour-min-gain", "tour-min-gains", "tour_min_gain",
+       "tour: clusters exposing fewer cells than this are visited last", &C::tour_min_gain, 1, kInf,
+       [](const C& c) { return c.tour_cluster_size > 0; }},
+      {"pocket-bonus", "pocket-bonuses", "pocket_bonus",
+       "extra weight of a pocket cell (all its viewpoints within --pocket-radius steps; 0 = off)", &C::pocket_bonus, 0},
+      {"return-weight", "return-weights", "return_weight",
+       "lookahead goals pay this times the walk back to the pocket cells they leave (0 = off)", &C::return_weight, 0},
+      {"pocket-radius", "pocket-radii", "pocket_radius", "pocket: steps from the agent", &C::pocket_radius, 0, kInf,
+       [](const C& c) { return c.pocket_bonus > 0 || c.return_weight > 0; }},
+      {"end-lambda", "end-lambdas", "end_lambda", "lambda once the known exposure reaches --end-exposure (< 0 = off)",
+       &C::end_lambda},
+      {"end-exposure", "end-exposures", "end_exposure", "known exposure where --end-lambda starts", &C::end_exposure, 0,
+       1, [](const C& c) { return c.end_lambda >= 0.0; }},
+      {"lookahead-top-k", "lookahead-top-ks", "lookahead_top_k",
+       "re-rank the K best goals by the best second goal after each (0 = off)", &C::lookahead_top_k, 0},
+      {"lookahead-weight", "lookahead-weights", "lookahead_weight", "lookahead: weight of the second goal",
+       &C::lookahead_weight, 0, kInf, [](const C& c) { return c.lookahead_top_k > 0; }},
+      {"switch-margin", "switch-margins", "switch_margin",
+       "keep the previous goal unless the best beats its score by this fraction (0 = off)", &C::switch_margin, 0},
+      {"room-factor", "room-factors", "room_factor",
+       "keep the goals in a started room while its best scores this fraction of the best (0 = off)", &C::room_factor,
+       0},
+      {"room-radius", "room-radii", "room_radius", "rooms: steps within which a room counts as started",
+       &C::room_radius, 0, kInf, [](const C& c) { return c.room_factor > 0; }},
+      {"room-min-gain", "room-min-gains", "room_min_gain", "rooms: cells a started room's best must expose",
+       &C::room_min_gain, 0, kInf, [](const C& c) { return c.room_factor > 0; }},
+      {"room-max-doors", "room-max-doors", "room_max_doors", "rooms: known doors above which a region is a hub",
+       &C::room_max_doors, 1, kInf, [](const C& c) { return c.room_factor > 0; }},
+  };
+  return knobs;
 }
 
 void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
@@ -62,42 +116,11 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--path-gain-top-k", options.frontier.path_gain_top_k,
                  "re-rank the K best goals by the gain along their path")
       ->capture_default_str();
-  cmd.add_option("--tour-cluster-size", options.frontier.tour_cluster_size,
-                 "head for the first frontier cluster of a global tour, clusters of at most N cells (0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--tour-min-gain", options.frontier.tour_min_gain,
-                 "tour: clusters exposing fewer cells than this are visited last")
-      ->capture_default_str();
-  cmd.add_option("--pocket-bonus", options.frontier.pocket_bonus,
-                 "extra weight of a pocket cell (all its viewpoints within --pocket-radius steps; 0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--pocket-radius", options.frontier.pocket_radius, "pocket: steps from the agent")
-      ->capture_default_str();
-  cmd.add_option("--end-lambda", options.frontier.end_lambda, "lambda once the known exposure reaches --end-exposure")
-      ->capture_default_str();
-  cmd.add_option("--end-exposure", options.frontier.end_exposure, "known exposure where --end-lambda starts")
-      ->capture_default_str();
-  cmd.add_option("--lookahead-top-k", options.frontier.lookahead_top_k,
-                 "re-rank the K best goals by the best second goal after each (0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--lookahead-weight", options.frontier.lookahead_weight, "lookahead: weight of the second goal")
-      ->capture_default_str();
-  cmd.add_option("--switch-margin", options.frontier.switch_margin,
-                 "keep the previous goal unless the best beats its score by this fraction (0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--return-weight", options.frontier.return_weight,
-                 "lookahead goals pay this times the walk back to the pocket cells they leave (0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--room-factor", options.frontier.room_factor,
-                 "keep the goals in a started room while its best scores this fraction of the best (0 = off)")
-      ->capture_default_str();
-  cmd.add_option("--room-radius", options.frontier.room_radius, "rooms: steps within which a room counts as started")
-      ->capture_default_str();
-  cmd.add_option("--room-min-gain", options.frontier.room_min_gain, "rooms: cells a started room's best must expose")
-      ->capture_default_str();
-  cmd.add_option("--room-max-doors", options.frontier.room_max_doors,
-                 "rooms: known doors above which a region is a hub")
-      ->capture_default_str();
+  for (const FrontierKnob& k : frontier_knobs()) {
+    std::visit(
+        [&](auto field) { cmd.add_option("--" + k.option, options.frontier.*field, k.help)->capture_default_str(); },
+        k.field);
+  }
   cmd.add_flag("--commit", options.frontier.commit, "keep a goal until reached or worthless");
   cmd.add_option("--all-cells", options.frontier.all_cells,
                  "score every reachable known free cell, not only frontier cells")

@@ -5,8 +5,11 @@
 // for a surveyor-predictor over DDS); later ppo+pred.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -32,6 +35,29 @@ struct PlannerOptions {
   int predictor_timeout_ms = 1000;  // --predictor-service: wait this long for a reply, then plan without
   std::string predictor_run;        // --predictor-service: the service's run (DDS partition); empty: "default"
 };
+
+// One refinement of the cost-utility planner that both `eval` (one value, --<option>) and `tune-frontier` (a
+// list to cross, --<plural>) take: one table holds the flag names, the field, the range tune-frontier accepts,
+// the JSON key and when a value matters, so the two commands cannot drift apart.
+struct FrontierKnob {
+  std::string option;  // "tour-cluster-size"
+  std::string plural;  // "tour-cluster-sizes"
+  std::string key;     // JSON and printed trials: "tour_cluster_size"
+  std::string help;
+  std::variant<int planning::FrontierConfig::*, double planning::FrontierConfig::*> field;
+  double min = -std::numeric_limits<double>::infinity();  // tune-frontier refuses values outside [min, max]
+  double max = std::numeric_limits<double>::infinity();
+  // Null: always; else tune-frontier tries the values past the list's first only where this holds (a tour's
+  // min gain without a tour means nothing).
+  bool (*matters)(const planning::FrontierConfig&) = nullptr;
+
+  [[nodiscard]] bool is_int() const { return std::holds_alternative<int planning::FrontierConfig::*>(field); }
+  [[nodiscard]] double get(const planning::FrontierConfig& c) const;
+  void set(planning::FrontierConfig& c, double value) const;  // int fields take the value rounded
+};
+
+// Every knob, in the order tune-frontier crosses them.
+[[nodiscard]] const std::vector<FrontierKnob>& frontier_knobs();
 
 // The run the service of --predictor-service is asked in.
 [[nodiscard]] std::string predictor_run(const PlannerOptions& options);

@@ -62,7 +62,11 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --return-weights 1 -2", "--return-weights -2");
   expect_cli_failure(dir, "eval --maps " + set + " --return-weight -2", "return_weight -2");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-factors 0.5 -1", "--room-factors -1");
-  expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-max-doors 0", "--room-max-doors 0");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-max-doors 0", "--room-max-doors 0 is < 1");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --end-exposures 0.9 1.5",
+                     "--end-exposures 1.5 is outside [0, 1]");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --tour-cluster-sizes 0 2.5",
+                     "--tour-cluster-sizes 2.5 is not a whole number");
   expect_cli_failure(dir, "eval --maps " + set + " --room-factor -1", "room_factor -1");
   expect_cli_failure(dir, "eval --maps " + set + " --room-factor 0.5 --room-radius -3", "room_radius -3");
 }
