@@ -48,9 +48,13 @@ void append(Demonstrations& into, const Demonstrations& more) {
   }
   if (into.observation_size != more.observation_size)
     throw std::invalid_argument("append: demonstrations of different observation sizes");
+  if (into.costs.empty() != more.costs.empty())
+    throw std::invalid_argument("append: goal-labelled and planner demonstrations do not mix");
   into.observations.insert(into.observations.end(), more.observations.begin(), more.observations.end());
   into.actions.insert(into.actions.end(), more.actions.begin(), more.actions.end());
   into.returns.insert(into.returns.end(), more.returns.begin(), more.returns.end());
+  into.costs.insert(into.costs.end(), more.costs.begin(), more.costs.end());
+  into.validation.insert(into.validation.end(), more.validation.begin(), more.validation.end());
   into.episodes += more.episodes;
   into.successes += more.successes;
 }

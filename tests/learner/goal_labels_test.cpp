@@ -222,6 +222,17 @@ TEST(GoalLabelImitation, TheCloneComesToPreferTheCheapestRankAndReportsItsHeldOu
   EXPECT_TRUE(demos.returns.empty());
   EXPECT_TRUE(std::all_of(demos.actions.begin(), demos.actions.end(), [](int a) { return a == 3; }));
   EXPECT_NE(std::find(demos.validation.begin(), demos.validation.end(), true), demos.validation.end());
+  Demonstrations planner_demos;
+  planner_demos.observation_size = demos.observation_size;
+  planner_demos.actions = {0};
+  planner_demos.observations.assign(static_cast<std::size_t>(demos.observation_size), 0);
+  Demonstrations mixed = demos;
+  EXPECT_EQ(error_of<std::invalid_argument>([&] { append(mixed, planner_demos); }),
+            "append: goal-labelled and planner demonstrations do not mix");
+  Demonstrations twice = demos;
+  append(twice, demos);
+  EXPECT_EQ(twice.costs.size(), 2 * demos.costs.size());
+  EXPECT_EQ(twice.validation.size(), 2 * demos.size());
   for (const bool symmetries : {false, true}) {  // the rank does not turn with the image
     PpoConfig cs = c;
     cs.bc_label_symmetries = symmetries;
