@@ -199,6 +199,7 @@ PpoConfig label_ppo_config(const std::string& labels) {
 TEST(GoalLabelImitation, TheCloneComesToPreferTheCheapestRankAndReportsItsHeldOutGain) {
   surveyor::testing::TempDir dir;
   std::vector<Map> maps;
+  maps.reserve(10);
   for (int i = 0; i < 10; ++i) maps.push_back(rl::three_rooms("m" + std::to_string(i)));
   const std::string path = dir.file("labels.jsonl").string();
   std::string text;

@@ -61,7 +61,7 @@ namespace {
 // An L-shaped HouseExpo floor (8 x 6 m at 0.25 m: a few hundred cells), imported as a one-map set.
 std::string small_map_set(const testing::TempDir& dir) {
   const auto json = dir.write("l.json", R"({"id": "l-floor", "verts": [[0,0],[8,0],[8,3],[4,3],[4,6],[0,6]]})");
-  const std::string set = dir.file("l.maps").string();
+  std::string set = dir.file("l.maps").string();
   const auto r = testing::run_surveyor(dir, "maps import --format houseexpo " + json.string() + " --out " + set);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return set;
