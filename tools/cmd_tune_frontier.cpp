@@ -138,22 +138,18 @@ int run_tune(const TuneOptions& o) {
   // The grid: every combination, less those where a setting means nothing (a tour's min gain without a
   // tour, a pocket radius without a bonus, ...): there only the first value of the list is kept.
   std::vector<planning::FrontierConfig> grid{c};
-  auto expand = [&grid](const std::vector<double>& values, auto apply) {
+  for (std::size_t i = 0; i < knobs.size(); ++i) {
+    const FrontierKnob& k = knobs[i];
+    const std::vector<double>& values = o.knob_values[i];
     std::vector<planning::FrontierConfig> next;
     for (const planning::FrontierConfig& g : grid) {
-      for (std::size_t i = 0; i < values.size(); ++i) {
+      for (std::size_t v = 0; v < values.size(); ++v) {
         planning::FrontierConfig n = g;
-        if (apply(n, values[i]) || i == 0) next.push_back(n);
+        k.set(n, values[v]);
+        if (v == 0 || k.matters == nullptr || k.matters(n)) next.push_back(n);
       }
     }
     grid = std::move(next);
-  };
-  for (std::size_t i = 0; i < knobs.size(); ++i) {
-    const FrontierKnob& k = knobs[i];
-    expand(o.knob_values[i], [&k](planning::FrontierConfig& f, double v) {
-      k.set(f, v);
-      return k.matters == nullptr || k.matters(f);
-    });
   }
   for (const planning::FrontierConfig& g : grid) {
     for (const std::string& form : o.forms) {
