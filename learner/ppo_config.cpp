@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "common/planning/frontier_planner.hpp"
+#include "common/predict/predictor.hpp"
+#include "common/predict/synthesized_view.hpp"
 #include "common/sim/mapping_env.hpp"
 
 namespace surveyor::learner {
@@ -22,6 +24,12 @@ std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& e
     (void)env.step(*a);
   }
   return moves;
+}
+
+predict::Thresholds prediction_thresholds(predict::Thresholds checkpoint, double delta_free, double delta_obstacle) {
+  if (delta_free >= 0.0) checkpoint.delta_free = delta_free;
+  if (delta_obstacle >= 0.0) checkpoint.delta_obstacle = delta_obstacle;
+  return checkpoint;
 }
 
 planning::FrontierConfig hint_planner_config() { return planning::FrontierConfig{}; }
@@ -54,6 +62,12 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("prior_kl_coef", &c.prior_kl_coef, "loss weight of KL(policy || frontier prior) (needs frontier_prior > 0)");
   t.add("goal_max_moves", &c.goal_max_moves,
         "> 0: actions are the frontier planner's 8 best goals, at most this many moves each (0 = moves)");
+  t.add("predictor", &c.predictor,
+        "ppo+pred: map-predictor checkpoint whose synthesised map the policy plans on (goal actions; \"\" = off)");
+  t.add("predictor_delta_free", &c.predictor_delta_free, "ppo+pred: delta_free (-1 = the predictor checkpoint's)");
+  t.add("predictor_delta_obstacle", &c.predictor_delta_obstacle,
+        "ppo+pred: delta_obstacle (-1 = the predictor checkpoint's)");
+  t.add("predict_every_cells", &c.predict_every_cells, "ppo+pred: re-run the predictor after this many new cells");
   t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
@@ -125,6 +139,17 @@ void validate(const PpoConfig& c) {
   if (c.env_threads < 1 || c.env_threads > 64) bad("env_threads", c.env_threads, "is outside 1..64");
   if (c.goal_max_moves < 0 || c.goal_max_moves > c.max_steps)
     bad("goal_max_moves", c.goal_max_moves, "is outside 0..max_steps");
+  if (!c.predictor.empty()) {
+    if (c.goal_max_moves == 0) bad("predictor", c.predictor, "needs goal actions (goal_max_moves > 0)");
+    if (c.endgame_fraction > 0.0) bad("predictor", c.predictor, "takes no end-game starts (endgame_fraction: 0)");
+    if (c.bc_steps != 0 || c.bc_dagger_rounds != 0 || !c.bc_labels.empty())
+      bad("predictor", c.predictor, "has no imitation warm start (bc_steps, bc_dagger_rounds: 0, bc_labels: \"\")");
+  }
+  for (const auto& [value, field] : {std::pair{c.predictor_delta_free, "predictor_delta_free"},
+                                     std::pair{c.predictor_delta_obstacle, "predictor_delta_obstacle"}}) {
+    if (value != -1.0 && !(value >= 0.0 && value <= 1.0)) bad(field, value, "is outside [0, 1] (or -1)");
+  }
+  if (c.predict_every_cells < 1) bad("predict_every_cells", c.predict_every_cells, "must be >= 1");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -164,6 +189,18 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
   if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
     v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(hint_planner_config()); };
+  }
+  if (!c.predictor.empty()) {
+    v.prediction = [path = c.predictor, delta_free = c.predictor_delta_free,
+                    delta_obstacle = c.predictor_delta_obstacle, every = c.predict_every_cells] {
+      // One network per env: a Predictor is not thread-safe, and the envs step on several threads.
+      auto predictor = std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1));
+      predictor->set_thresholds(prediction_thresholds(predictor->thresholds(), delta_free, delta_obstacle));
+      return std::make_unique<predict::SynthesizedView>(
+          [predictor](std::span<const std::uint8_t> cells, int width, int height)
+              -> std::optional<std::vector<std::uint8_t>> { return predictor->synthesize(cells, width, height); },
+          every, "ppo+pred");
+    };
   }
   if (c.endgame_fraction > 0.0) {
     v.endgame.fraction = c.endgame_fraction;

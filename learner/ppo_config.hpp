@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/planning/frontier_planner.hpp"
+#include "common/predict/threshold.hpp"
 #include "common/rl/policy.hpp"
 #include "common/rl/vec_env.hpp"
 #include "common/util/config_table.hpp"
@@ -42,6 +43,13 @@ struct PpoConfig {
   // (an env step, a rollout transition and total_env_steps then count decisions; episode lengths count
   // moves). With frontier_prior the prior is on action 0, the planner's own goal. 0 = moves (the paper's).
   int goal_max_moves = 0;
+  // Prediction in the loop (ppo+pred, the paper's model-based mode; goal actions only): the policy plans on
+  // the synthesised map of this map-predictor checkpoint (rl::VecEnvConfig::prediction), and the target,
+  // the reward and the episode stats use the exposure with prediction. "" = off.
+  std::string predictor;
+  double predictor_delta_free = -1.0;      // δ_free of the synthesised map (-1: the predictor checkpoint's)
+  double predictor_delta_obstacle = -1.0;  // δ_obstacle (-1: the predictor checkpoint's)
+  int predict_every_cells = 1;             // re-run the predictor after this many newly observed cells
 
   int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.
@@ -93,6 +101,9 @@ struct PpoConfig {
 void validate(const PpoConfig& config);
 // The frontier planner's moves from map.start until its episode ends (the end-game starts' teacher).
 [[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config);
+// A predictor checkpoint's δs with the config's overrides (a δ of -1 keeps the checkpoint's).
+[[nodiscard]] predict::Thresholds prediction_thresholds(predict::Thresholds checkpoint, double delta_free,
+                                                        double delta_obstacle);
 // The settings of the frontier planner whose move is the action prior's hint (frontier_prior) and whose goals
 // the goal action space ranks: one place, so training (vec_env_config) and evaluation (PolicyPlanner, via
 // the policy's GoalActionConfig) use the same planner.

@@ -82,12 +82,12 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option(
          "--planner", options.name,
          "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor "
-         "or --predictor-service)")
+         "or --predictor-service), ppo+pred (needs --checkpoint; its predictor and δs unless given)")
       ->capture_default_str();
   cmd.add_option("--predictor", options.predictor,
-                 "frontier+pred: map predictor checkpoint (.safetensors with its tuned deltas)");
+                 "+pred planners: map predictor checkpoint (.safetensors with its tuned deltas)");
   cmd.add_flag("--predictor-service", options.predictor_service,
-               "frontier+pred: ask a running surveyor-predictor (in --run) instead of a local copy; needs "
+               "+pred planners: ask a running surveyor-predictor (in --run) instead of a local copy; needs "
                "--delta-free and --delta-obstacle (the checkpoint's δs: the replies carry none)");
   cmd.add_option("--predictor-timeout-ms", options.predictor_timeout_ms,
                  "--predictor-service: wait this long for a reply, then plan the step without prediction")
@@ -95,7 +95,7 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option("--run", options.predictor_run,
                  "--predictor-service: the run (DDS partition) the surveyor-predictor serves (default: default)");
   cmd.add_option("--predict-every-cells", options.predict_every_cells,
-                 "frontier+pred: re-run the predictor once this many cells were newly observed (1 = on every change)")
+                 "+pred planners: re-run the predictor once this many cells were newly observed (1 = on every change)")
       ->capture_default_str();
   cmd.add_option("--checkpoint", options.checkpoint,
                  "ppo: policy checkpoint (.safetensors); it carries its own settings");
@@ -105,9 +105,9 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
                  "ppo: hand over to the frontier planner after this many moves without a new cell (0 = never)")
       ->capture_default_str();
   cmd.add_option("--delta-free", options.delta_free,
-                 "frontier+pred: use this delta_free instead of the checkpoint's (in [0, 1])");
+                 "+pred planners: use this delta_free instead of the checkpoint's (in [0, 1])");
   cmd.add_option("--delta-obstacle", options.delta_obstacle,
-                 "frontier+pred: use this delta_obstacle instead of the checkpoint's (in [0, 1])");
+                 "+pred planners: use this delta_obstacle instead of the checkpoint's (in [0, 1])");
   cmd.add_option("--lambda", options.frontier.lambda, "cost weight of the cost-utility frontier planner")
       ->capture_default_str();
   cmd.add_option("--form", options.form,
@@ -127,6 +127,19 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
       ->capture_default_str();
 }
 
+namespace {
+// The PPO policy of --checkpoint as a planner, one per call (a policy is not thread-safe).
+std::function<std::unique_ptr<planning::Planner>()> policy_factory(const PlannerOptions& options,
+                                                                   const planning::FrontierConfig& fallback) {
+  const learner::PolicyPlannerOptions ppo{options.sample, options.seed, options.fallback_after, fallback};
+  (void)learner::load_policy_checkpoint(options.checkpoint, 1);  // fail now, naming the file, if it is bad
+  const std::string path = options.checkpoint;
+  return [ppo, path]() -> std::unique_ptr<planning::Planner> {
+    return std::make_unique<learner::PolicyPlanner>(learner::load_policy_checkpoint(path, 1).policy, ppo);
+  };
+}
+}  // namespace
+
 std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const PlannerOptions& options,
                                                                          std::shared_ptr<predict::PredictionUse> use) {
   planning::FrontierConfig config = options.frontier;
@@ -140,17 +153,24 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     throw std::invalid_argument(fmt::format("--form '{}' is not one of: linear, exp, rate", options.form));
   }
   if (!(config.lambda >= 0.0)) throw std::invalid_argument(fmt::format("--lambda {} must be >= 0", config.lambda));
-  if (options.name != "ppo" && (!options.checkpoint.empty() || options.sample || options.fallback_after != 0)) {
-    throw std::invalid_argument(
-        fmt::format("--checkpoint, --sample and --fallback-after apply to --planner ppo, not '{}'", options.name));
+  const bool ppo = options.name == "ppo" || options.name == "ppo+pred";
+  const bool pred = options.name == "frontier+pred" || options.name == "ppo+pred";
+  if (!ppo && (!options.checkpoint.empty() || options.sample || options.fallback_after != 0)) {
+    throw std::invalid_argument(fmt::format(
+        "--checkpoint, --sample and --fallback-after apply to --planner ppo and ppo+pred, not '{}'", options.name));
   }
-  const bool pred = options.name == "frontier+pred";
   if (!pred && (!options.predictor.empty() || options.predictor_service || options.predict_every_cells != 1 ||
                 options.delta_free != -1.0 || options.delta_obstacle != -1.0)) {
     throw std::invalid_argument(
         fmt::format("--predictor, --predictor-service, --predict-every-cells, --delta-free and --delta-obstacle "
-                    "apply to --planner frontier+pred, not '{}'",
+                    "apply to --planner frontier+pred and ppo+pred, not '{}'",
                     options.name));
+  }
+  if (ppo) {
+    if (options.checkpoint.empty())
+      throw std::invalid_argument(fmt::format("--planner {} needs --checkpoint FILE", options.name));
+    if (options.fallback_after < 0)
+      throw std::invalid_argument(fmt::format("--fallback-after {} must be >= 0", options.fallback_after));
   }
   if (!options.predictor_service && (options.predictor_timeout_ms != 1000 || !options.predictor_run.empty())) {
     throw std::invalid_argument("--predictor-timeout-ms and --run apply to --predictor-service");
@@ -160,38 +180,45 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
   } else if (options.name == "nearest") {
     config.mode = planning::FrontierMode::kNearest;
   } else if (options.name == "ppo") {
-    if (options.checkpoint.empty()) throw std::invalid_argument("--planner ppo needs --checkpoint FILE");
-    if (options.fallback_after < 0)
-      throw std::invalid_argument(fmt::format("--fallback-after {} must be >= 0", options.fallback_after));
     config.mode = planning::FrontierMode::kCostUtility;
-    const learner::PolicyPlannerOptions ppo{options.sample, options.seed, options.fallback_after, config};
-    (void)learner::load_policy_checkpoint(options.checkpoint, 1);  // fail now, naming the file, if it is bad
-    const std::string path = options.checkpoint;
-    return [ppo, path]() -> std::unique_ptr<planning::Planner> {
-      return std::make_unique<learner::PolicyPlanner>(learner::load_policy_checkpoint(path, 1).policy, ppo);
-    };
+    return policy_factory(options, config);
   } else if (pred) {
     if (!options.predictor.empty() && options.predictor_service) {
       throw std::invalid_argument(
           "--predictor and --predictor-service exclude each other: a local copy of the network, or the service");
     }
-    if (options.predictor.empty() && !options.predictor_service)
-      throw std::invalid_argument(
-          "--planner frontier+pred needs --predictor CHECKPOINT (a map predictor .safetensors) or "
-          "--predictor-service");
-    if (options.predict_every_cells < 1) {
-      throw std::invalid_argument(fmt::format("--predict-every-cells {} must be >= 1", options.predict_every_cells));
+    config.mode = planning::FrontierMode::kCostUtility;
+    // ppo+pred: the policy is the planner on the synthesised map, and its checkpoint says which predictor,
+    // δs and predictor cadence it was trained with (each flag given overrides it).
+    std::function<std::unique_ptr<planning::Planner>()> inner;
+    std::string predictor = options.predictor;
+    int predict_every_cells = options.predict_every_cells;
+    double delta_free = options.delta_free;
+    double delta_obstacle = options.delta_obstacle;
+    if (options.name == "ppo+pred") {
+      inner = policy_factory(options, config);
+      const learner::PpoConfig trained = learner::load_policy_checkpoint(options.checkpoint, 1).info.config;
+      if (predictor.empty() && !options.predictor_service) predictor = trained.predictor;
+      if (predict_every_cells == 1) predict_every_cells = trained.predict_every_cells;
+      if (delta_free == -1.0) delta_free = trained.predictor_delta_free;
+      if (delta_obstacle == -1.0) delta_obstacle = trained.predictor_delta_obstacle;
+    }
+    if (predictor.empty() && !options.predictor_service)
+      throw std::invalid_argument(fmt::format(
+          "--planner {} needs --predictor CHECKPOINT (a map predictor .safetensors) or --predictor-service{}",
+          options.name, options.name == "ppo+pred" ? " (the policy checkpoint names no predictor)" : ""));
+    if (predict_every_cells < 1) {
+      throw std::invalid_argument(fmt::format("--predict-every-cells {} must be >= 1", predict_every_cells));
     }
     // -1 (the default) keeps the checkpoint's value; anything else must be a δ.
     for (const auto& [value, flag] :
-         {std::pair{options.delta_free, "--delta-free"}, std::pair{options.delta_obstacle, "--delta-obstacle"}}) {
+         {std::pair{delta_free, "--delta-free"}, std::pair{delta_obstacle, "--delta-obstacle"}}) {
       if (value != -1.0 && !(value >= 0.0 && value <= 1.0))
         throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", flag, value));
     }
-    config.mode = planning::FrontierMode::kCostUtility;
-    const predict::PredictedPlannerConfig pc{config, options.predict_every_cells};
+    const predict::PredictedPlannerConfig pc{config, predict_every_cells};
     if (options.predictor_service) {
-      if (options.delta_free < 0.0 || options.delta_obstacle < 0.0) {
+      if (delta_free < 0.0 || delta_obstacle < 0.0) {
         throw std::invalid_argument(
             "--predictor-service needs --delta-free and --delta-obstacle: the service's replies carry the model "
             "version but not its δs (give the served checkpoint's: predictor.delta_free / predictor.delta_obstacle "
@@ -201,7 +228,7 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
         throw std::invalid_argument(
             fmt::format("--predictor-timeout-ms {} must be >= 1", options.predictor_timeout_ms));
       }
-      const predict::Thresholds t{options.delta_free, options.delta_obstacle};
+      const predict::Thresholds t{delta_free, delta_obstacle};
       const predictor_service::ClientOptions client{.run = predictor_run(options),
                                                     .timeout = std::chrono::milliseconds(options.predictor_timeout_ms)};
       dds::check_run_name(client.run);  // fail now, naming the run
@@ -210,27 +237,28 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
           "timeout {} ms)",
           client.run, t.delta_free, t.delta_obstacle, options.predictor_timeout_ms);
       if (!use) use = std::make_shared<predict::PredictionUse>();
-      return [pc, client, label, t, use]() -> std::unique_ptr<planning::Planner> {
+      return [pc, client, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
         auto source = std::make_shared<predictor_service::ServiceProbabilitySource>(client, kServiceRetry, use);
-        return std::make_unique<predict::PredictedFrontierPlanner>(std::move(source), t, pc, label, use);
+        return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, use,
+                                                           inner ? inner() : nullptr);
       };
     }
-    predict::Thresholds t = predict::Predictor::load(options.predictor, 1).thresholds();  // fail now if bad
-    const bool override_deltas = options.delta_free >= 0.0 || options.delta_obstacle >= 0.0;
-    if (options.delta_free >= 0.0) t.delta_free = options.delta_free;
-    if (options.delta_obstacle >= 0.0) t.delta_obstacle = options.delta_obstacle;
-    const std::string path = options.predictor;
+    const predict::Thresholds t = learner::prediction_thresholds(predict::Predictor::load(predictor, 1).thresholds(),
+                                                                 delta_free, delta_obstacle);  // fail now if bad
+    const bool override_deltas = delta_free >= 0.0 || delta_obstacle >= 0.0;
+    const std::string path = predictor;
     const std::string label =
         fmt::format("{} (delta_free={:g}, delta_obstacle={:g}{})", std::filesystem::path(path).filename().string(),
                     t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the checkpoint's" : "");
-    return [pc, path, label, t, use]() -> std::unique_ptr<planning::Planner> {
+    return [pc, path, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
       auto source = std::make_shared<predict::LocalProbabilitySource>(
           std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1)));
-      return std::make_unique<predict::PredictedFrontierPlanner>(std::move(source), t, pc, label, use);
+      return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, use,
+                                                         inner ? inner() : nullptr);
     };
   } else {
     throw std::invalid_argument(
-        fmt::format("--planner '{}' is not one of: frontier, nearest, ppo, frontier+pred", options.name));
+        fmt::format("--planner '{}' is not one of: frontier, nearest, ppo, frontier+pred, ppo+pred", options.name));
   }
   return
       [config]() -> std::unique_ptr<planning::Planner> { return std::make_unique<planning::FrontierPlanner>(config); };

@@ -1,8 +1,11 @@
 #include "common/rl/vec_env.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "common/planning/episode.hpp"
 
 namespace surveyor::rl {
 
@@ -46,6 +49,18 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
           "VecEnv: goal actions take no hint planner (the hint is action 0, the planner's goal)");
     for (std::size_t i = 0; i < n; ++i) goals_.push_back(std::make_unique<GoalActions>(config.goal_actions));
     hints_.assign(n, kNoHint);
+  }
+  if (config.prediction) {
+    if (!config.goal_actions.enabled())
+      throw std::invalid_argument("VecEnv: prediction in the loop needs goal actions (goal_max_moves > 0)");
+    if (eg.fraction > 0.0) throw std::invalid_argument("VecEnv: prediction in the loop takes no end-game starts");
+    for (std::size_t i = 0; i < n; ++i) {
+      views_.push_back(config.prediction());
+      if (!views_.back()) throw std::invalid_argument("VecEnv: the prediction factory made no view");
+    }
+    decided_.assign(n, 0);
+    exposures_.assign(n, 0.0);
+    predicted_.assign(n, 0);
   }
   if (config.hint_planner) {
     for (std::size_t i = 0; i < n; ++i) hinters_.push_back(config.hint_planner());
@@ -97,12 +112,12 @@ void VecEnv::restore(const VecEnvSnapshot& snapshot) {
     for (std::size_t t = 0; t < e.actions.size(); ++t) {
       if (e.actions[t] >= 8)
         throw std::invalid_argument(fmt::format("VecEnv::restore: env {} action {} is {}", i, t, e.actions[t]));
-      if (env.done())
+      if (ended(i))
         throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode ended before action {}", i, t));
-      returns_[i] += env.step(e.actions[t]).reward;
-      if (!env.done()) hint(static_cast<int>(i));
+      returns_[i] += with_prediction(i, env.step(e.actions[t])).reward;
+      if (!ended(i)) hint(static_cast<int>(i));
     }
-    if (env.done()) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));
+    if (ended(i)) throw std::invalid_argument(fmt::format("VecEnv::restore: env {} episode has already ended", i));
     episodes_[i].actions = e.actions;
     episodes_[i].endgame = e.endgame;
     encode(static_cast<int>(i));
@@ -111,25 +126,55 @@ void VecEnv::restore(const VecEnvSnapshot& snapshot) {
 }
 
 void VecEnv::begin_episode(int i) {
-  if (config_.endgame.fraction > 0.0 && next_unit() < config_.endgame.fraction) {
-    begin_endgame_episode(i);
-    return;
+  // A start that already meets the target (a tiny map, or a predictor that decides that much from the first
+  // sweep) would be a zero-length episode: draw again, but not for ever.
+  constexpr int kMaxDraws = 1000;
+  for (int draw = 0; draw < kMaxDraws; ++draw) {
+    if (config_.endgame.fraction > 0.0 && next_unit() < config_.endgame.fraction) {
+      begin_endgame_episode(i);
+      return;
+    }
+    const std::size_t m = next_random() % maps_->size();
+    const Map& map = (*maps_)[m];
+    int start = map.start.y * map.width + map.start.x;
+    if (config_.random_start) {
+      const auto& cells = free_cells_[m];
+      start = cells[next_random() % cells.size()];
+    }
+    start_episode(i, m, start);
+    if (!ended(static_cast<std::size_t>(i))) {
+      encode(i);
+      hint(i);
+      return;
+    }
   }
-  const std::size_t m = next_random() % maps_->size();
-  const Map& map = (*maps_)[m];
-  int start = map.start.y * map.width + map.start.x;
-  if (config_.random_start) {
-    const auto& cells = free_cells_[m];
-    start = cells[next_random() % cells.size()];
-  }
-  start_episode(i, m, start);
-  // A start that already meets the target (tiny map) would be a zero-length episode: draw again.
-  if (envs_[static_cast<std::size_t>(i)]->done()) {
-    begin_episode(i);
-    return;
-  }
-  encode(i);
-  hint(i);
+  throw std::runtime_error(fmt::format(
+      "VecEnv: {} episode starts in a row already met the target exposure {}{}", kMaxDraws, config_.env.target_exposure,
+      views_.empty() ? " (the maps are too small for it)"
+                     : " with prediction (the predictor decides that much from the first sensor sweep: raise its "
+                       "deltas or the target)"));
+}
+
+bool VecEnv::ended(std::size_t i) const { return envs_[i]->done() || (!predicted_.empty() && predicted_[i] != 0); }
+
+const sim::KnowledgeMap& VecEnv::planning_knowledge(std::size_t i) {
+  const sim::MappingEnv& env = *envs_[i];
+  return views_.empty() ? env.knowledge() : views_[i]->planning_map(env.knowledge(), env.agent());
+}
+
+sim::StepResult VecEnv::with_prediction(std::size_t i, sim::StepResult r) {
+  if (views_.empty()) return r;
+  const sim::MappingEnv& env = *envs_[i];
+  const planning::MapScore score = planning::score_map(env.truth(), views_[i]->synthesized(env.knowledge()));
+  const double exposure = score.building_cells > 0 ? static_cast<double>(score.decided) / score.building_cells : 0.0;
+  r.newly_exposed = std::max(0, score.decided - decided_[i]);
+  decided_[i] = score.decided;
+  exposures_[i] = exposure;
+  r.reward = sim::step_reward(config_.env, r.collided, r.newly_exposed, exposure);
+  r.success = r.success || exposure >= config_.env.target_exposure;
+  r.done = r.done || r.success;
+  predicted_[i] = r.success ? 1 : 0;
+  return r;
 }
 
 const std::vector<std::uint8_t>& VecEnv::teacher_moves(std::size_t map_index) {
@@ -178,8 +223,13 @@ void VecEnv::begin_endgame_episode(int i) {
 void VecEnv::start_episode(int i, std::size_t map_index, int start_cell) {
   const Map& map = (*maps_)[map_index];
   const auto k = static_cast<std::size_t>(i);
-  envs_[k]->reset(map, Cell{start_cell % map.width, start_cell / map.width});
+  const sim::StepResult first = envs_[k]->reset(map, Cell{start_cell % map.width, start_cell / map.width});
   if (!hinters_.empty()) hinters_[k]->reset();
+  if (!views_.empty()) {
+    views_[k]->reset();
+    decided_[k] = 0;
+    (void)with_prediction(k, first);
+  }
   returns_[k] = 0.0F;
   episodes_[k] = EnvSnapshot{static_cast<int>(map_index), start_cell, {}};
 }
@@ -189,15 +239,15 @@ void VecEnv::encode(int i, int worker) {
   const auto size = static_cast<std::size_t>(observation_size());
   const sim::MappingEnv& env = *envs_[k];
   std::span<const std::vector<int>> paths;
+  const sim::KnowledgeMap& knowledge = planning_knowledge(k);
   if (!goals_.empty()) {
     GoalActions& g = *goals_[k];
-    g.decide({env.knowledge(), env.agent(), env.rays()});
+    g.decide({knowledge, env.agent(), env.rays()});
     paths = g.goal_paths();
     hints_[k] = g.has_goals() ? 0 : kNoHint;
   }
-  sim::encode_observation(env.knowledge(), env.agent(), config_.observation,
-                          std::span(observations_).subspan(k * size, size), scratch_[static_cast<std::size_t>(worker)],
-                          paths);
+  sim::encode_observation(knowledge, env.agent(), config_.observation, std::span(observations_).subspan(k * size, size),
+                          scratch_[static_cast<std::size_t>(worker)], paths);
 }
 
 sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
@@ -206,8 +256,8 @@ sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
   g.begin(action);
   sim::StepResult total;
   bool moved = false;
-  while (std::optional<int> move = g.next_move({env.knowledge(), env.agent(), env.rays()})) {
-    const sim::StepResult r = env.step(*move);
+  while (std::optional<int> move = g.next_move({planning_knowledge(i), env.agent(), env.rays()})) {
+    const sim::StepResult r = with_prediction(i, env.step(*move));
     episodes_[i].actions.push_back(static_cast<std::uint8_t>(*move));
     total.reward += r.reward;
     total.newly_exposed += r.newly_exposed;
@@ -219,9 +269,15 @@ sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
   }
   if (!moved) {
     // No goal: nothing reachable is left to expose, so no decision can help; a move (refused if it meets a
-    // wall) lets the episode run to its step limit as a planner's would.
-    total = env.step(0);
-    episodes_[i].actions.push_back(0);
+    // wall) lets the episode run to its step limit as a planner's would. With prediction the synthesised map
+    // may have closed a way the observation leaves open: the cost-utility planner on the observation moves.
+    int move = 0;
+    if (!views_.empty()) {
+      planning::FrontierPlanner fallback(config_.goal_actions.ranking);
+      move = fallback.act({env.knowledge(), env.agent(), env.rays()}).value_or(0);
+    }
+    total = with_prediction(i, env.step(move));
+    episodes_[i].actions.push_back(static_cast<std::uint8_t>(move));
   }
   return total;
 }
@@ -259,8 +315,9 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
     returns_[i] += r.reward;
     if (r.done) {
       const sim::MappingEnv& env = *envs_[i];
+      const double exposure = views_.empty() ? env.exposure() : exposures_[i];
       if (!episodes_[i].endgame)
-        finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(env.exposure()), r.success});
+        finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(exposure), r.success});
       begin_episode(static_cast<int>(i));
     }
   }

@@ -13,7 +13,9 @@
 
 #include "common/grid/map.hpp"
 #include "common/nn/thread_pool.hpp"
+#include "common/planning/frontier_planner.hpp"
 #include "common/planning/planner.hpp"
+#include "common/predict/synthesized_view.hpp"
 #include "common/rl/goal_actions.hpp"
 #include "common/sim/mapping_env.hpp"
 #include "common/sim/observation.hpp"
@@ -55,6 +57,15 @@ struct VecEnvConfig {
   // observation.goal_channels = 8, and the hint of every observation is action 0 (the planner's own goal),
   // so the action prior works as with moves; no hint_planner then.
   GoalActionConfig goal_actions;
+  // Prediction in the loop (ppo+pred, the paper's model-based mode; needs goal actions, no end-game
+  // starts): makes each env's predict::SynthesizedView. The image, the ranked goals and the moves are then
+  // those of its planning map (the synthesised map, the agent's neighbours as observed), exactly as
+  // predict::PredictedPlanner gives them to a policy in `surveyor eval --planner ppo+pred`. The episode's
+  // exposure is the exposure with prediction (common/planning/episode.hpp): the target, the reward's n_new
+  // (building cells newly decided) and E, and EpisodeStats::final_exposure are taken on it. When no goal is
+  // left on the synthesised map (a false wall closed the way), the cost-utility planner on the observed map
+  // makes the move (a fresh one each time, so a replay reproduces it). Empty = off.
+  std::function<std::unique_ptr<predict::SynthesizedView>()> prediction;
 };
 
 // What happened in one finished episode.
@@ -121,6 +132,12 @@ class VecEnv {
   sim::StepResult step_goal(std::size_t i, int action);
   void hint(int i);
   std::uint64_t next_random();
+  // The knowledge env i plans on and is shown: its observation, or with prediction the planning map.
+  const sim::KnowledgeMap& planning_knowledge(std::size_t i);
+  // With prediction: `r` (a step of env i) rescored on the exposure with prediction; unchanged without.
+  sim::StepResult with_prediction(std::size_t i, sim::StepResult r);
+  // The episode of env i has ended (the simulator's end, or the target met with prediction).
+  [[nodiscard]] bool ended(std::size_t i) const;
 
   VecEnvConfig config_;
   const std::vector<Map>* maps_;
@@ -130,7 +147,11 @@ class VecEnv {
   std::vector<std::uint8_t> observations_;
   std::vector<std::vector<std::uint8_t>> scratch_;  // per stepping thread
   std::vector<std::unique_ptr<planning::Planner>> hinters_;
-  std::vector<std::unique_ptr<GoalActions>> goals_;  // per env, with goal actions
+  std::vector<std::unique_ptr<GoalActions>> goals_;               // per env, with goal actions
+  std::vector<std::unique_ptr<predict::SynthesizedView>> views_;  // per env, with prediction
+  std::vector<int> decided_;       // per env, with prediction: decided building cells of the synthesised map
+  std::vector<double> exposures_;  // per env, with prediction: the exposure with prediction
+  std::vector<char> predicted_;    // per env, with prediction: the exposure with prediction met the target
   std::vector<std::uint8_t> hints_;
   std::unique_ptr<nn::ThreadPool> pool_;
   std::vector<sim::StepResult> results_;

@@ -61,6 +61,13 @@ int MappingEnv::sense() {
   return exposed;
 }
 
+float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure) {
+  if (collided) return -1.0F - config.collision_penalty;
+  const double e2 = exposure * exposure;
+  return -1.0F + static_cast<float>(config.exposure_reward_scale * static_cast<float>(newly_exposed) *
+                                    (e2 * e2 + config.exposure_reward_linear));
+}
+
 bool MappingEnv::move_is_valid(int action) const {
   return move_allowed(map_->obstacle.data(), map_->width, map_->height, agent_, action);
 }
@@ -75,15 +82,10 @@ StepResult MappingEnv::step(int action) {
   if (move_is_valid(action)) {
     agent_ = move_target(agent_, action);
     result.newly_exposed = sense();
-    const double e = knowledge_.exposure();
-    const double e2 = e * e;
-    result.reward =
-        -1.0F + static_cast<float>(config_.exposure_reward_scale * static_cast<float>(result.newly_exposed) *
-                                   (e2 * e2 + config_.exposure_reward_linear));
   } else {
     result.collided = true;
-    result.reward = -1.0F - config_.collision_penalty;
   }
+  result.reward = step_reward(config_, result.collided, result.newly_exposed, knowledge_.exposure());
   result.success = knowledge_.exposure() >= config_.target_exposure;
   result.done = done_ = result.success || steps_ >= config_.max_steps;
   return result;

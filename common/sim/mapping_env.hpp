@@ -67,6 +67,11 @@ struct StepResult {
   bool success = false;   // exposure reached the target
 };
 
+// The paper's reward of one step (step 3 above): a collision, or a move that exposed `newly_exposed` building
+// cells and left the exposure at `exposure`. (The +pred training envs, rl::VecEnv, score it on the exposure
+// with prediction.)
+[[nodiscard]] float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure);
+
 class MappingEnv {
  public:
   explicit MappingEnv(const EnvConfig& config);

@@ -135,6 +135,49 @@ TEST(EvalCli, FrontierPlusPredWithoutAUsablePredictorExitsOneNamingIt) {
       "--delta-obstacle 1.5");
 }
 
+// ppo+pred: a policy trained with the predictor in the loop carries the predictor and its δs, so
+// `eval --planner ppo+pred --checkpoint` needs no other flag.
+TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAlone) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 1000 --out " + set).exit_code, 0);
+  const std::string run = dir.file("run").string();
+  auto r = run_surveyor(dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run +
+                                 " --num_envs=2 --num_steps=8 --num_minibatches=2 --update_epochs=1 --obs_window=64"
+                                 " --obs_output=64 --total_env_steps=32 --threads=1 --goal_max_moves=8"
+                                 " --frontier_prior=5 --predictor=" +
+                                 shipped_predictor() + " --predictor_delta_free=0.9 --predictor_delta_obstacle=0.85");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string ckpt = run + "/checkpoints/latest.safetensors";
+  const std::string out = dir.file("ppo_pred.json").string();
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo+pred --checkpoint " + ckpt +
+                            " --target 0.85 --threads 1 --json " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ppo+pred(ppo (greedy)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("delta_free=0.9, delta_obstacle=0.85"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j.at("planner").get<std::string>(), "ppo+pred");
+  EXPECT_TRUE(j.at("summary").at("prediction").get<bool>());
+  for (const auto& e : j.at("episodes")) {
+    EXPECT_EQ(e.at("collisions").get<int>(), 0);
+    EXPECT_GE(e.at("final_exposure").get<double>(), e.at("final_observed_exposure").get<double>());
+  }
+  // The flags override what the checkpoint says.
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo+pred --checkpoint " + ckpt +
+                            " --target 0.85 --threads 1 --delta-free 0.93 --delta-obstacle 0.95 --limit 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("delta_free=0.93, delta_obstacle=0.95"), std::string::npos) << r.output;
+
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo+pred", "--planner ppo+pred needs --checkpoint");
+  const std::string plain = std::string(SURVEYOR_TEST_SOURCE_DIR) + "/deploy/models/wip/ppo_d1_98_global.safetensors";
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo+pred --checkpoint " + plain,
+                     "the policy checkpoint names no predictor");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+pred --checkpoint " + ckpt,
+                     "apply to --planner ppo and ppo+pred");
+  expect_cli_failure(dir, "train --local --maps " + set + " --predictor=" + shipped_predictor(),
+                     "'predictor' = " + shipped_predictor() + " needs goal actions");
+}
+
 TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   TempDir dir;
   const std::string set = make_set(dir, 4);

@@ -63,7 +63,7 @@ TEST(ExposureWithPrediction, CountsObservedPlusDecidedBuildingCellsOfTheCurrentS
   // Range 1: the agent sees its two corridor neighbours. Reset at x = 1: observed {1, 2}, predicted free
   // {4, 6, 8, 10} -> 6 / 10. Then x = 2: observed {1..3} + {4, 6, 8, 10} = 7; x = 3: {1..4} + {6, 8, 10} = 7;
   // x = 4: {1..5} + {6, 8, 10} = 8 >= 0.75: success after 3 steps with 5 cells observed.
-  PredictedFrontierPlanner planner(even_columns_free, {}, "even-columns");
+  PredictedPlanner planner(even_columns_free, {}, "even-columns");
   const auto rec = run_episode(planner, map, env_config(1, 16, 0.75, 50));
   EXPECT_TRUE(rec.prediction);
   EXPECT_TRUE(rec.success);
@@ -95,7 +95,7 @@ TEST(ExposureWithPrediction, PredictingEveryFewCellsKeepsTheLastPredictionUnderT
   int calls = 0;
   PredictedPlannerConfig config;
   config.predict_every_cells = 2;
-  PredictedFrontierPlanner planner(
+  PredictedPlanner planner(
       [&calls](std::span<const std::uint8_t> cells, int w, int h) {
         ++calls;
         return even_columns_free(cells, w, h);
@@ -111,7 +111,7 @@ TEST(ExposureWithPrediction, PredictingEveryFewCellsKeepsTheLastPredictionUnderT
   EXPECT_FLOAT_EQ(rec.exposure_curve[0], 0.6F);
   EXPECT_FLOAT_EQ(rec.exposure_curve[1], 0.7F);
   EXPECT_FLOAT_EQ(rec.exposure_curve[4], 0.8F);
-  EXPECT_THROW(PredictedFrontierPlanner(even_columns_free, PredictedPlannerConfig{{}, 0}, "x"), std::invalid_argument);
+  EXPECT_THROW(PredictedPlanner(even_columns_free, PredictedPlannerConfig{{}, 0}, "x"), std::invalid_argument);
 }
 
 TEST(ExposureWithPrediction, StepsWithoutAnAnswerPlanOnTheObservationAndAreCounted) {
@@ -119,7 +119,7 @@ TEST(ExposureWithPrediction, StepsWithoutAnAnswerPlanOnTheObservationAndAreCount
   // A source that has no answer for its 2nd and 3rd calls (a service that is down for a while).
   int calls = 0;
   auto use = std::make_shared<PredictionUse>();
-  PredictedFrontierPlanner planner(
+  PredictedPlanner planner(
       [&calls](std::span<const std::uint8_t> cells, int w, int h) -> std::optional<Cells> {
         ++calls;
         if (calls == 2 || calls == 3) return std::nullopt;
@@ -160,15 +160,14 @@ TEST(ProbabilitySource, TheLocalSourceThresholdedIsThePredictorsSynthesis) {
   EXPECT_EQ(synthesize(cells, *p, predictor->thresholds()), predictor->synthesize(k));
   EXPECT_THROW(LocalProbabilitySource(nullptr), std::invalid_argument);
   // The planner over a source: the same walk as over the Predictor itself.
-  PredictedFrontierPlanner a(std::make_shared<LocalProbabilitySource>(predictor), predictor->thresholds(), {}, "a");
-  PredictedFrontierPlanner b(predictor, {}, "b");
+  PredictedPlanner a(std::make_shared<LocalProbabilitySource>(predictor), predictor->thresholds(), {}, "a");
+  PredictedPlanner b(predictor, {}, "b");
   const auto ra = run_episode(a, map, env_config(2, 16, 0.9, 40));
   const auto rb = run_episode(b, map, env_config(2, 16, 0.9, 40));
   EXPECT_EQ(ra.path, rb.path);
   EXPECT_EQ(ra.exposure_curve, rb.exposure_curve);
-  EXPECT_THROW(
-      PredictedFrontierPlanner(std::make_shared<LocalProbabilitySource>(predictor), Thresholds{2.0, 0.5}, {}, "bad"),
-      std::invalid_argument);
+  EXPECT_THROW(PredictedPlanner(std::make_shared<LocalProbabilitySource>(predictor), Thresholds{2.0, 0.5}, {}, "bad"),
+               std::invalid_argument);
 }
 
 TEST(MapScore, AccuracyOverBuildingCellsByHand) {
@@ -193,7 +192,7 @@ TEST(MapScore, AccuracyOverBuildingCellsByHand) {
   EXPECT_THROW((void)planning::score_map(truth, Cells(4, kFreeValue)), std::invalid_argument);
 }
 
-TEST(PredictedFrontierPlanner, AFalseWallAtTheFrontierHandsOverToThePlainPlannerAndTheMapShowsTheError) {
+TEST(PredictedPlanner, AFalseWallAtTheFrontierHandsOverToThePlainPlannerAndTheMapShowsTheError) {
   const Map map = corridor();
   // Fake predictor: every unknown cell next to an observed free cell is a wall (it closes the corridor).
   const auto walls = [](std::span<const std::uint8_t> cells, int w, int h) {
@@ -204,7 +203,7 @@ TEST(PredictedFrontierPlanner, AFalseWallAtTheFrontierHandsOverToThePlainPlanner
     }
     return out;
   };
-  PredictedFrontierPlanner planner(walls, {}, "walls");
+  PredictedPlanner planner(walls, {}, "walls");
   const auto rec = run_episode(planner, map, env_config(1, 16, 1.0, 50));
   // Reset: observed {1, 2} + wall {3}: 3 / 10. The synthesised map has no reachable frontier, so every move
   // is the fallback's; at x = 8 the observation {1..9} and the false wall at 10 decide every cell.
@@ -238,7 +237,7 @@ Map pillars() {
       "pillars");
 }
 
-TEST(PredictedFrontierPlanner, NeverCollidesWhenItsPredictorCallsEveryNearbyWallFree) {
+TEST(PredictedPlanner, NeverCollidesWhenItsPredictorCallsEveryNearbyWallFree) {
   for (const Map& map : {rooms(), pillars()}) {
     // The worst predictor for safety: every unknown cell within 2 of an observed free cell is free (walls
     // too); farther cells stay unknown so there is something left to explore.
@@ -253,7 +252,7 @@ TEST(PredictedFrontierPlanner, NeverCollidesWhenItsPredictorCallsEveryNearbyWall
     // The paper's 16-ray sensor sees all 8 neighbours every step; 4 axis rays leave the diagonal neighbours
     // unobserved, so there the planner must not trust the prediction next to the agent.
     for (const int rays : {16, 4}) {
-      PredictedFrontierPlanner planner(optimistic, {}, "optimistic");
+      PredictedPlanner planner(optimistic, {}, "optimistic");
       const auto rec = run_episode(planner, map, env_config(rays == 16 ? 3 : 6, rays, 1.0, 400));
       EXPECT_EQ(rec.collisions, 0) << map.name << ", " << rays << " rays";
       EXPECT_GT(rec.steps, 5) << map.name << ", " << rays << " rays";
@@ -268,7 +267,7 @@ TEST(PredictedFrontierPlanner, NeverCollidesWhenItsPredictorCallsEveryNearbyWall
   }
 }
 
-TEST(PredictedFrontierPlanner, RunsWithARealPredictorAndCountsItsDecidedCells) {
+TEST(PredictedPlanner, RunsWithARealPredictorAndCountsItsDecidedCells) {
   const Map map = rooms();
   auto net = std::make_unique<models::MapPredictor>(
       models::MapPredictorConfig{.channels = {4, 4}, .strides = {2, 2}, .height = 12, .width = 16});
@@ -280,7 +279,7 @@ TEST(PredictedFrontierPlanner, RunsWithARealPredictorAndCountsItsDecidedCells) {
   const Cells first = predictor->synthesize(env.knowledge());
   const double expected = planning::decided_fraction(map, first);
   EXPECT_DOUBLE_EQ(expected, 1.0);  // delta 0: every cell decided, so the target is met at reset
-  PredictedFrontierPlanner planner(predictor, {}, "tiny");
+  PredictedPlanner planner(predictor, {}, "tiny");
   EXPECT_NE(planner.name().find("tiny"), std::string::npos);
   auto rec = run_episode(planner, map, env_config(3, 16, 1.0, 400));
   EXPECT_TRUE(rec.success);
