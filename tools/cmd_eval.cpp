@@ -74,7 +74,7 @@ int run_eval(const EvalOptions& o) {
   EvalRun run;
   // The compare table's row label: ppo runs say how they act (greedy, sampled, with the frontier fallback).
   run.planner = o.planner.name;
-  if (o.planner.name == "ppo") run.planner += o.planner.sample ? "-sampled" : "-greedy";
+  if (o.planner.name == "ppo" || o.planner.name == "ppo+pred") run.planner += o.planner.sample ? "-sampled" : "-greedy";
   if (o.planner.fallback_after > 0) run.planner += "+fallback";
   // frontier+pred with δs other than the checkpoint's gets its own row in the compare table.
   // Through the service (its δs are always given) it is "frontier+pred-service".

@@ -249,7 +249,7 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     const std::string path = predictor;
     const std::string label =
         fmt::format("{} (delta_free={:g}, delta_obstacle={:g}{})", std::filesystem::path(path).filename().string(),
-                    t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the checkpoint's" : "");
+                    t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the predictor checkpoint's" : "");
     return [pc, path, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
       auto source = std::make_shared<predict::LocalProbabilitySource>(
           std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1)));

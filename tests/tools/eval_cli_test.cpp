@@ -156,7 +156,7 @@ TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAl
   EXPECT_NE(r.output.find("ppo+pred(ppo (greedy)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("delta_free=0.9, delta_obstacle=0.85"), std::string::npos) << r.output;
   const auto j = nlohmann::json::parse(read_file(out));
-  EXPECT_EQ(j.at("planner").get<std::string>(), "ppo+pred");
+  EXPECT_EQ(j.at("planner").get<std::string>(), "ppo+pred-greedy");
   EXPECT_TRUE(j.at("summary").at("prediction").get<bool>());
   for (const auto& e : j.at("episodes")) {
     EXPECT_EQ(e.at("collisions").get<int>(), 0);
