@@ -167,21 +167,10 @@ TEST(GoalActions, RestoreAndThreadsGiveTheSameDecisions) {
 // ends whenever the planner's best goal changes: it moves as a frontier planner re-planning every move does,
 // whatever max_moves is (the reference forgets its previous goal every move, as the ranking does).
 TEST(GoalActions, AnUntrainedGreedyPolicyWithThePriorPlansAsTheFrontierPlanner) {
-  class ResetEveryMove final : public planning::Planner {
-   public:
-    [[nodiscard]] std::string name() const override { return "frontier, reset every move"; }
-    std::optional<int> act(const planning::PlannerInput& input) override {
-      planner_.reset();
-      return planner_.act(input);
-    }
-
-   private:
-    planning::FrontierPlanner planner_{planning::FrontierConfig{}};
-  };
   const std::vector<Map> maps = d1_maps(2);
   sim::EnvConfig env;
   env.target_exposure = 0.98;
-  ResetEveryMove frontier;
+  testing::ResetEveryMove frontier;
   for (const int max_moves : {1, 16}) {
     PolicyPlanner ppo(make_policy(goal_config(max_moves, 5.0F), 1), PolicyPlannerOptions{});
     for (const Map& map : maps) {

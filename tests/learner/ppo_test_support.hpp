@@ -1,9 +1,11 @@
 #pragma once
 // Helpers the PPO config tests share.
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "common/planning/frontier_planner.hpp"
 #include "learner/ppo_config.hpp"
 
 namespace surveyor::testing {
@@ -29,5 +31,19 @@ inline std::string validation_message(const learner::PpoConfig& c) {
   }
   return "accepted";
 }
+
+// The frontier planner forgetting its previous goal before every move, as the goal actions' ranking does: the
+// reference an untrained greedy goal policy with the prior must move as.
+class ResetEveryMove final : public planning::Planner {
+ public:
+  [[nodiscard]] std::string name() const override { return "frontier(reset every move)"; }
+  std::optional<int> act(const planning::PlannerInput& input) override {
+    planner_.reset();
+    return planner_.act(input);
+  }
+
+ private:
+  planning::FrontierPlanner planner_{planning::FrontierConfig{}};
+};
 
 }  // namespace surveyor::testing

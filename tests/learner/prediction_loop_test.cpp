@@ -75,17 +75,6 @@ Map d1_map() { return maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps[0]
 // goal-actions test); on the synthesised map the same holds for ppo+pred against frontier+pred, and the
 // training env, always taking action 0 from the map's start, moves through the same episode.
 TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAgrees) {
-  class ResetEveryMove final : public planning::Planner {
-   public:
-    [[nodiscard]] std::string name() const override { return "frontier(reset every move)"; }
-    std::optional<int> act(const planning::PlannerInput& input) override {
-      planner_.reset();
-      return planner_.act(input);
-    }
-
-   private:
-    planning::FrontierPlanner planner_{planning::FrontierConfig{}};
-  };
   const Map map = d1_map();
   const std::vector<Map> maps{map};
   const PpoConfig c = pred_config(16, 0.95);
@@ -93,7 +82,8 @@ TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAg
   env.target_exposure = c.target_exposure;
   predict::PredictedPlanner ppo_pred(near_truth(map, 3), {}, "oracle", {},
                                      std::make_unique<PolicyPlanner>(make_policy(c, 1), PolicyPlannerOptions{}));
-  predict::PredictedPlanner frontier_pred(near_truth(map, 3), {}, "oracle", {}, std::make_unique<ResetEveryMove>());
+  predict::PredictedPlanner frontier_pred(near_truth(map, 3), {}, "oracle", {},
+                                          std::make_unique<testing::ResetEveryMove>());
   const planning::EpisodeRecord a = planning::run_episode(ppo_pred, map, env);
   const planning::EpisodeRecord b = planning::run_episode(frontier_pred, map, env);
   ASSERT_TRUE(a.success);
