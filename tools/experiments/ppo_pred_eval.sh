@@ -35,7 +35,7 @@ run() {  # name, then planner flags
   local name=$1
   shift
   local json="$out/${kind}_${target}_${name}.json"
-  nice -n 15 $bin eval --maps "$out/${kind}_eval.mapset" --target "$target" --threads 2 --json "$json" "$@" \
+  nice -n ${NICE:-15} $bin eval --maps "$out/${kind}_eval.mapset" --target "$target" --threads 2 --json "$json" "$@" \
     | tee "$out/${kind}_${target}_${name}.txt"
 }
 [[ -f $out/${kind}_${target}_frontier.json ]] || run frontier --planner frontier
