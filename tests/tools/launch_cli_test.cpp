@@ -81,6 +81,16 @@ struct LaunchRun {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildProcess>(argv, dir.file(log));
   }
+  // The run's process logs (learner, actors, predictor), for a failure message: the temporary folder is gone
+  // once the test ends.
+  [[nodiscard]] std::string process_logs() const {
+    std::string out;
+    const std::filesystem::path logs = dir.file("run") / "logs";
+    if (!std::filesystem::exists(logs)) return "\n(no process logs)";
+    for (const auto& e : std::filesystem::directory_iterator(logs))
+      out += "\n--- " + e.path().filename().string() + " ---\n" + read_file(e.path());
+    return out;
+  }
 };
 
 TEST(Launch, TrainsToTheBudgetWithALiveMonitorAndOneLogPerProcess) {
@@ -91,8 +101,8 @@ TEST(Launch, TrainsToTheBudgetWithALiveMonitorAndOneLogPerProcess) {
       r.dir.file("monitor.log"));
   auto launch = r.launch(2);
   const auto st = launch->wait_for_exit(120s);
-  ASSERT_TRUE(st.has_value()) << launch->log();
-  EXPECT_EQ(exit_code(*st), 0) << launch->log();
+  ASSERT_TRUE(st.has_value()) << launch->log() << r.process_logs();
+  EXPECT_EQ(exit_code(*st), 0) << launch->log() << r.process_logs();
   const auto ckpt = learner::latest_checkpoint(r.dir.file("run") / "checkpoints");
   ASSERT_FALSE(ckpt.empty()) << launch->log();
   EXPECT_EQ(learner::load_policy_checkpoint(ckpt, 1).info.counters.updates, 6);
