@@ -203,6 +203,11 @@ TEST(PredictionInTheLoop, SettingsThatDoNotFitAreRefusedWithTheirNames) {
   EXPECT_NE(testing::validation_message(delta).find("'predictor_delta_obstacle' = 1.5 is outside [0, 1]"),
             std::string::npos)
       << testing::validation_message(delta);
+  PpoConfig free_delta = c;
+  free_delta.predictor_delta_free = -0.5;
+  EXPECT_NE(testing::validation_message(free_delta).find("'predictor_delta_free' = -0.5 is outside [0, 1]"),
+            std::string::npos)
+      << testing::validation_message(free_delta);
   PpoConfig every = c;
   every.predict_every_cells = 0;
   EXPECT_NE(testing::validation_message(every).find("'predict_every_cells' = 0 must be >= 1"), std::string::npos);
@@ -220,6 +225,29 @@ TEST(PredictionInTheLoop, SettingsThatDoNotFitAreRefusedWithTheirNames) {
   plain.frontier_prior = 0.0F;
   rl::VecEnvConfig v = with_oracle(plain, 1, map, 2);
   EXPECT_NE(testing::error_of<std::invalid_argument>([&] { rl::VecEnv envs(v, maps); }).find("needs goal actions"),
+            std::string::npos);
+  // A factory that makes no view, and end-game starts with prediction, refused by the VecEnv itself.
+  rl::VecEnvConfig no_view = vec_env_config(pred_config(8, 0.98), 1, 1);
+  no_view.prediction = [] { return std::unique_ptr<predict::SynthesizedView>(); };
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
+              rl::VecEnv envs(no_view, maps);
+            }).find("the prediction factory made no view"),
+            std::string::npos);
+  rl::VecEnvConfig endgame_view = with_oracle(pred_config(8, 0.98), 1, map, 2);
+  endgame_view.endgame.fraction = 0.5;
+  endgame_view.endgame.teacher = [](const Map&) { return std::vector<std::uint8_t>{}; };
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
+              rl::VecEnv envs(endgame_view, maps);
+            }).find("prediction in the loop takes no end-game starts"),
+            std::string::npos);
+  // A synthesizer whose map has another size than the observation.
+  predict::SynthesizedView short_map(
+      [](std::span<const std::uint8_t>, int, int) -> std::optional<Cells> { return Cells(3, sim::kFreeValue); }, 1);
+  sim::MappingEnv env(sim::EnvConfig{});
+  env.reset(map);
+  EXPECT_NE(testing::error_of<std::runtime_error>([&] {
+              (void)short_map.synthesized(env.knowledge());
+            }).find("the predictor returned 3 cells for a"),
             std::string::npos);
   // A predictor that decides the target from the first sweep: no episode could have a step.
   rl::VecEnvConfig all_free = vec_env_config(pred_config(8, 0.98), 1, 1);
