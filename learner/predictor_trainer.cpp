@@ -566,8 +566,10 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
                                     {"synthesized", predict::to_json(s)},
                                     {"unobserved", predict::to_json(predict::score(counts.unobserved))}});
     spdlog::info(
-        "validation at {:.0f}% exposure ({} maps): F1 free {:.4f} obstacle {:.4f}, decided {:.1f}%, accuracy {:.4f}",
-        100.0 * l.level, counts.maps, s.free.f1, s.obstacle.f1, 100.0 * s.decided, s.accuracy);
+        "validation at {:.0f}% exposure ({} maps): F1 free {:.4f} obstacle {:.4f} (decided cells: {:.4f} {:.4f}), "
+        "decided {:.1f}%, accuracy {:.4f}",
+        100.0 * l.level, counts.maps, s.free.f1, s.obstacle.f1, s.free.f1_decided, s.obstacle.f1_decided,
+        100.0 * s.decided, s.accuracy);
   }
   spdlog::info("tuned delta_free = {}, delta_obstacle = {}{}", tuned.thresholds.delta_free,
                tuned.thresholds.delta_obstacle,

@@ -111,10 +111,14 @@ void check_delta_option(double value, const char* name) {
   }
 }
 
-std::string row(const char* label, const predict::Scores& s) {
-  return fmt::format("{:<11} {:>7.1f}% {:>8.4f} | {:.4f} {:.4f} {:.4f} | {:.4f} {:.4f} {:.4f} | {:.4f}", label,
-                     100.0 * s.decided, s.accuracy, s.free.precision, s.free.recall, s.free.f1, s.obstacle.precision,
-                     s.obstacle.recall, s.obstacle.f1, s.min_f1());
+// Two lines per cell set: the scores with an undecided cell counted as a miss, then over the decided cells only.
+std::string rows(const char* label, const predict::Scores& s) {
+  return fmt::format(
+      "{:<11} {:>7.1f}% {:>8.4f} | {:.4f} {:.4f} {:.4f} | {:.4f} {:.4f} {:.4f} | {:.4f}\n"
+      "{:<11} {:>8} {:>8} | {:.4f} {:.4f} {:.4f} | {:.4f} {:.4f} {:.4f} | {:.4f}",
+      label, 100.0 * s.decided, s.accuracy, s.free.precision, s.free.recall, s.free.f1, s.obstacle.precision,
+      s.obstacle.recall, s.obstacle.f1, s.min_f1(), "  decided", "", "", s.free.precision, s.free.recall_decided,
+      s.free.f1_decided, s.obstacle.precision, s.obstacle.recall_decided, s.obstacle.f1_decided, s.min_f1_decided());
 }
 
 int run_eval(const EvalOptions& o) {
@@ -152,7 +156,7 @@ int run_eval(const EvalOptions& o) {
                counts.maps, 100.0 * counts.observed_fraction());
     fmt::print("{:<11} {:>8} {:>8} | {:^20} | {:^20} | {}\n", "cells", "decided", "accuracy", "free P R F1",
                "obstacle P R F1", "min F1");
-    fmt::print("{}\n{}\n", row("synthesized", syn), row("unobserved", unobs));
+    fmt::print("{}\n{}\n", rows("synthesized", syn), rows("unobserved", unobs));
     out["levels"].push_back({{"level", l.level},
                              {"maps", counts.maps},
                              {"observed", counts.observed_fraction()},

@@ -12,6 +12,10 @@ namespace {
 
 double ratio(std::int64_t a, std::int64_t b) { return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b); }
 
+double f1(double precision, double recall) {
+  return precision + recall > 0.0 ? 2.0 * precision * recall / (precision + recall) : 0.0;
+}
+
 ClassScores class_scores(const Confusion& c, std::size_t k) {
   const std::int64_t hit = c[k][k];
   const std::int64_t decided_k = c[0][k] + c[1][k];
@@ -19,7 +23,9 @@ ClassScores class_scores(const Confusion& c, std::size_t k) {
   ClassScores s;
   s.precision = ratio(hit, decided_k);
   s.recall = ratio(hit, truth_k);
-  s.f1 = s.precision + s.recall > 0.0 ? 2.0 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  s.f1 = f1(s.precision, s.recall);
+  s.recall_decided = ratio(hit, c[k][0] + c[k][1]);
+  s.f1_decided = f1(s.precision, s.recall_decided);
   return s;
 }
 
@@ -49,10 +55,16 @@ Scores score(const Confusion& c) {
 
 nlohmann::json to_json(const Scores& s) {
   auto cls = [](const ClassScores& c) {
-    return nlohmann::json{{"precision", c.precision}, {"recall", c.recall}, {"f1", c.f1}};
+    return nlohmann::json{{"precision", c.precision},
+                          {"recall", c.recall},
+                          {"f1", c.f1},
+                          {"recall_decided", c.recall_decided},
+                          {"f1_decided", c.f1_decided}};
   };
-  return {{"free", cls(s.free)},  {"obstacle", cls(s.obstacle)}, {"min_f1", s.min_f1()},
-          {"decided", s.decided}, {"accuracy", s.accuracy},      {"cells", s.cells}};
+  return {{"free", cls(s.free)},  {"obstacle", cls(s.obstacle)},
+          {"min_f1", s.min_f1()}, {"min_f1_decided", s.min_f1_decided()},
+          {"decided", s.decided}, {"accuracy", s.accuracy},
+          {"cells", s.cells}};
 }
 
 void PredictionCounts::add(const Map& truth, std::span<const std::uint8_t> observed,

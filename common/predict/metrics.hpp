@@ -8,6 +8,10 @@
 //   precision_c = cells decided c that are c / cells decided c
 //   recall_c    = cells decided c that are c / cells that are c      (an undecided cell is a miss)
 //   F1_c        = 2 P R / (P + R)                                    (0 when P + R = 0)
+// and over the decided cells only (the thresholded prediction scored on the cells it commits to; an
+// undecided cell is neither right nor wrong, it costs exposure instead; docs/PREDICTOR.md, "Scores"):
+//   recall_decided_c = cells decided c that are c / cells that are c and decided (either class)
+//   f1_decided_c     = 2 P recall_decided / (P + recall_decided)
 //   decided     = decided cells / cells  (over the building: the paper's "exposure with prediction")
 //   accuracy    = correct decided cells / decided cells
 #include <array>
@@ -27,6 +31,8 @@ struct ClassScores {
   double precision = 0.0;
   double recall = 0.0;
   double f1 = 0.0;
+  double recall_decided = 0.0;
+  double f1_decided = 0.0;
 };
 
 struct Scores {
@@ -36,6 +42,9 @@ struct Scores {
   double accuracy = 0.0;
   std::int64_t cells = 0;
   [[nodiscard]] double min_f1() const { return free.f1 < obstacle.f1 ? free.f1 : obstacle.f1; }
+  [[nodiscard]] double min_f1_decided() const {
+    return free.f1_decided < obstacle.f1_decided ? free.f1_decided : obstacle.f1_decided;
+  }
 };
 
 [[nodiscard]] Scores score(const Confusion& confusion);

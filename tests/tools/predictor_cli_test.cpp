@@ -52,7 +52,14 @@ TEST(PredictorCli, TrainsTunesEvaluatesAndResumes) {
     const double f1 = level.at("synthesized").at(cls).at("f1").get<double>();
     EXPECT_GE(f1, 0.0);
     EXPECT_LE(f1, 1.0);
+    // Over the decided cells an undecided cell is no miss, so the recall and F1 can only be higher.
+    const auto& c = level.at("synthesized").at(cls);
+    EXPECT_GE(c.at("recall_decided").get<double>(), c.at("recall").get<double>()) << c.dump();
+    EXPECT_GE(c.at("f1_decided").get<double>(), f1) << c.dump();
+    EXPECT_LE(c.at("f1_decided").get<double>(), 1.0);
   }
+  EXPECT_TRUE(level.at("synthesized").contains("min_f1_decided")) << level.dump();
+  EXPECT_NE(r.output.find("  decided "), std::string::npos) << r.output;
   // Observed cells are overlaid, so the synthesised map decides at least the observed share.
   EXPECT_GE(level.at("synthesized").at("decided").get<double>(), level.at("observed").get<double>() - 1e-12);
 

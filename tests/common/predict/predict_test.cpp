@@ -131,6 +131,12 @@ TEST(Metrics, PrecisionRecallF1DecidedAndAccuracyMatchAHandCount) {
   EXPECT_DOUBLE_EQ(s.min_f1(), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(s.decided, 0.75);        // 6 / 8
   EXPECT_DOUBLE_EQ(s.accuracy, 5.0 / 6.0);  // 0, 1, 5, 3, 7 right of 6 decided
+  // Over the decided cells only, the undecided 2 and 6 drop out of the recalls.
+  EXPECT_DOUBLE_EQ(s.free.recall_decided, 0.75);  // 3 of the decided free cells {0, 1, 4, 5}
+  EXPECT_DOUBLE_EQ(s.free.f1_decided, 6.0 / 7.0);
+  EXPECT_DOUBLE_EQ(s.obstacle.recall_decided, 1.0);  // 2 of the decided walls {3, 7}
+  EXPECT_DOUBLE_EQ(s.obstacle.f1_decided, 0.8);      // 2 * (2/3) * 1 / (5/3)
+  EXPECT_DOUBLE_EQ(s.min_f1_decided(), 0.8);
   // Unobserved cells {1, 2, 4, 5, 6, 7}: free {1, 5} right, {4} called a wall, {2} undecided; wall {7} right, {6}
   // undecided.
   const Scores u = score(counts.unobserved);
@@ -141,6 +147,11 @@ TEST(Metrics, PrecisionRecallF1DecidedAndAccuracyMatchAHandCount) {
   EXPECT_DOUBLE_EQ(u.obstacle.recall, 0.5);
   EXPECT_DOUBLE_EQ(u.obstacle.f1, 0.5);
   EXPECT_DOUBLE_EQ(u.decided, 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(u.free.recall_decided, 2.0 / 3.0);  // {1, 5} of {1, 4, 5}
+  EXPECT_DOUBLE_EQ(u.free.f1_decided, 0.8);
+  EXPECT_DOUBLE_EQ(u.obstacle.recall_decided, 1.0);  // {7} of {7}
+  EXPECT_DOUBLE_EQ(u.obstacle.f1_decided, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(u.min_f1_decided(), 2.0 / 3.0);
   // Pooling two maps doubles the counts and keeps the scores.
   PredictionCounts twice = counts;
   twice += counts;
@@ -162,6 +173,8 @@ TEST(Metrics, NothingDecidedGivesZeroScoresNotNaN) {
   c[1][2] = 1;
   const Scores s = score(c);
   EXPECT_EQ(s.free.f1, 0.0);
+  EXPECT_EQ(s.free.f1_decided, 0.0);
+  EXPECT_EQ(s.obstacle.recall_decided, 0.0);
   EXPECT_EQ(s.obstacle.precision, 0.0);
   EXPECT_EQ(s.decided, 0.0);
   EXPECT_EQ(s.accuracy, 0.0);
