@@ -58,6 +58,8 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: room_min_gain {} must be >= 0", config.room_min_gain));
   if (config.room_max_doors < 1)
     throw std::invalid_argument(fmt::format("frontier: room_max_doors {} must be >= 1", config.room_max_doors));
+  if (!(config.finish_target >= 0.0 && config.finish_target <= 1.0))
+    throw std::invalid_argument(fmt::format("frontier: finish_target {} is outside [0, 1]", config.finish_target));
   if (std::isnan(config.end_lambda))
     throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
@@ -76,6 +78,7 @@ std::string FrontierPlanner::name() const {
   if (config_.end_lambda >= 0.0)
     extras += fmt::format(", end lambda={:g} from {:g}", config_.end_lambda, config_.end_exposure);
   if (config_.switch_margin > 0.0) extras += fmt::format(", switch margin {:g}", config_.switch_margin);
+  if (config_.finish_target > 0.0) extras += fmt::format(", finish at {:g}", config_.finish_target);
   if (config_.return_weight > 0.0)
     extras += fmt::format(", return walk {:g}/{}", config_.return_weight, config_.pocket_radius);
   if (config_.room_factor > 0.0)
@@ -165,12 +168,18 @@ double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, s
   return best;
 }
 
-double FrontierPlanner::path_score(const PlannerInput& input, int goal) {
+double FrontierPlanner::path_score(const PlannerInput& input, int goal, double* gain) {
   const std::int32_t to_goal = field_.distance(goal);
-  if (pocket_cells_.empty()) return score(path_utility(input, goal), to_goal);
+  if (pocket_cells_.empty()) {
+    const double u = path_utility(input, goal);
+    if (gain != nullptr) *gain = u;
+    return score(u, to_goal);
+  }
   collect_virtual_ = true;
   virtual_cells_.clear();
-  const double s = score(path_utility(input, goal), to_goal);
+  const double u = path_utility(input, goal);
+  if (gain != nullptr) *gain = u;
+  const double s = score(u, to_goal);
   collect_virtual_ = false;
   // The pocket cells the path would expose are not left behind; the others are charged the walk back from
   // the goal to the nearest pocket viewpoint.
@@ -702,9 +711,10 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
                         return a.score > b.score || (a.score == b.score && a.cell < b.cell);
                       });
     best_score = -std::numeric_limits<double>::infinity();
+    path_gains_.assign(k_top, 0.0);
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;
-      const double s = path_score(input, i);
+      const double s = path_score(input, i, &path_gains_[c]);
       candidates_[c].score = s;
       if (s > best_score || (s == best_score && i == previous_goal_)) {
         best = i;
@@ -736,8 +746,28 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       final_pool = k_top;
     }
   }
-  if (config_.switch_margin > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0 && best >= 0 &&
-      previous_goal_ >= 0 && previous_goal_ != best && field_.distance(previous_goal_) > 0) {
+  bool finishing = false;
+  if (config_.finish_target > 0.0 && path_top > 0) {
+    // The end: the nearest goal whose path would expose every cell still needed (its path score breaks ties).
+    const double needed = std::ceil(config_.finish_target * k.building_cells() - 1e-9) - k.exposed_cells();
+    int finisher = -1;
+    double finisher_score = 0.0;
+    for (std::size_t c = 0; c < path_top && needed > 0.0; ++c) {
+      if (path_gains_[c] < needed) continue;
+      const int i = candidates_[c].cell;
+      if (finisher < 0 || field_.distance(i) < field_.distance(finisher) ||
+          (field_.distance(i) == field_.distance(finisher) && candidates_[c].score > finisher_score)) {
+        finisher = i;
+        finisher_score = candidates_[c].score;
+      }
+    }
+    if (finisher >= 0) {
+      best = finisher;
+      finishing = true;
+    }
+  }
+  if (!finishing && config_.switch_margin > 0.0 && config_.mode == FrontierMode::kCostUtility && first_cluster < 0 &&
+      best >= 0 && previous_goal_ >= 0 && previous_goal_ != best && field_.distance(previous_goal_) > 0) {
     // Hysteresis: the previous goal, scored by the same rule as the winner, stays the goal unless the
     // winner beats it by switch_margin (relative).
     const int p = previous_goal_;

@@ -70,6 +70,11 @@
 //  - with a focus, the candidates are cut to the focus's cells and the door cells beside it before the
 //    path-gain re-ranking and the lookahead, which then run as usual. A focus always holds a candidate that
 //    exposes something, so the planner still never stalls.
+// `finish_target` T > 0 makes the planner aim at the episode's end (off by default; docs/RESULTS.md, "Tuning"):
+// the episode ends once the exposure reaches T, so only the building cells still needed to reach it are worth
+// anything. When some of the path-gain goals would expose at least that many cells along their path (the
+// rays' optimistic count: unknown cells as open), the nearest of them is the goal (ties: the higher path
+// score), whatever the other goals would expose beyond the target.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -110,13 +115,15 @@ struct FrontierConfig {
   int room_radius = 6;            // rooms: a room whose nearest cell is this many steps away counts as started
   int room_min_gain = 4;          // rooms: a started room's best goal must expose at least this many cells
   int room_max_doors = 2;         // rooms: a region with more known doors is a hub (a corridor), not a room
+  double finish_target = 0.0;     // > 0: the episode's target exposure; the nearest goal that would finish it wins
 };
 
 class FrontierPlanner final : public Planner {
  public:
   // Throws std::invalid_argument for a negative lambda, path_gain_top_k, tour_cluster_size, pocket_bonus,
   // pocket_radius, lookahead_top_k, lookahead_weight, switch_margin, return_weight, room_factor, room_radius or
-  // room_min_gain, a tour_min_gain or room_max_doors under 1, an end_exposure outside [0, 1], or a NaN end_lambda.
+  // room_min_gain, a tour_min_gain or room_max_doors under 1, an end_exposure or finish_target outside [0, 1], or
+  // a NaN end_lambda.
   explicit FrontierPlanner(const FrontierConfig& config);
 
   [[nodiscard]] std::string name() const override;
@@ -146,8 +153,9 @@ class FrontierPlanner final : public Planner {
   // Lookahead: score of the best second goal among candidates_[0..n) after `goal`, with the cells the path
   // to `goal` would expose (marked in virtual_) already known.
   double second_goal_score(const PlannerInput& input, int goal, std::size_t n);
-  // The path-gain score of `goal`, less the return-walk cost of the pocket cells (pocket_cells_) it leaves.
-  double path_score(const PlannerInput& input, int goal);
+  // The path-gain score of `goal`, less the return-walk cost of the pocket cells (pocket_cells_) it leaves;
+  // `gain` (if given) gets the cells the path would expose.
+  double path_score(const PlannerInput& input, int goal, double* gain = nullptr);
   // Pocket bonus: the candidate pass that follows records each unknown cell's farthest viewpoint.
   void begin_pockets(const sim::KnowledgeMap& k);
   enum class PocketPass {
@@ -195,6 +203,7 @@ class FrontierPlanner final : public Planner {
   std::vector<int> virtual_cells_;     // lookahead: those cells (to clear virtual_)
   bool collect_virtual_ = false;       // count_from also appends what it counts to virtual_cells_
   std::vector<Candidate> candidates_;
+  std::vector<double> path_gains_;  // finish_target: the path gain of candidates_[0..path_top) this step
   // ranked_goals: act() ranks its candidates into ranking_ (at most ranking_count_; 0 = not asked, the
   // usual act() does no extra work); lookahead_scores_ are the lookahead's first goals with their scores.
   void rank_candidates(int best, std::size_t path_top);

@@ -61,6 +61,8 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "eval --maps " + set + " --switch-margin -0.5", "switch_margin -0.5");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --return-weights 1 -2", "--return-weights -2");
   expect_cli_failure(dir, "eval --maps " + set + " --return-weight -2", "return_weight -2");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --finish-targets 0 1.2", "--finish-targets 1.2");
+  expect_cli_failure(dir, "eval --maps " + set + " --finish-target 1.2", "finish_target 1.2");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-factors 0.5 -1", "--room-factors -1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-max-doors 0", "--room-max-doors 0 is < 1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --end-exposures 0.9 1.5",

@@ -264,6 +264,28 @@ TEST(FrontierPlanner, LookaheadPrefersTheGoalWithAGoodSecondGoalAfterIt) {
   EXPECT_EQ(first_goal(c, s).x, 24);
 }
 
+TEST(FrontierPlanner, FinishTargetTakesTheNearestGoalThatWouldReachTheTarget) {
+  // Right: an 8 x 3 alcove a few steps farther; left: a 3-cell alcove nearer.
+  const DrawnState s = corridor_with_alcoves({{28, 8, 3}, {13, 3, 1}});
+  FrontierConfig c;
+  ASSERT_GT(first_goal(c, s).x, s.agent.x) << "without a target the big alcove wins";
+  // The target exposure that needs `cells` more exposed building cells than the agent has.
+  auto needing = [&](int cells) {
+    return (s.knowledge.exposed_cells() + cells - 0.5) / static_cast<double>(s.knowledge.building_cells());
+  };
+  c.finish_target = needing(2);  // the left alcove's 3 cells are enough, and they are nearer
+  EXPECT_LT(first_goal(c, s).x, s.agent.x);
+  c.finish_target = needing(3);
+  EXPECT_LT(first_goal(c, s).x, s.agent.x);
+  c.finish_target = needing(4);  // only the big alcove holds enough
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.finish_target = needing(26);  // no one path exposes 26 cells (the alcoves hold 24 and 3): the usual rule
+  ASSERT_LE(c.finish_target, 1.0);
+  EXPECT_EQ(first_goal(c, s).x, first_goal(FrontierConfig{}, s).x);
+  c.finish_target = needing(0) / 2;  // already reached: the usual rule
+  EXPECT_EQ(first_goal(c, s).x, first_goal(FrontierConfig{}, s).x);
+}
+
 // The goal a planner picks in `s` after it chose a goal in `before` (the agent at the same cell).
 Cell goal_after(const FrontierConfig& config, const DrawnState& before, const DrawnState& s) {
   const sim::RayTable rays(sim::SensorConfig{});
@@ -311,6 +333,8 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
   FrontierConfig end_game;
   end_game.end_lambda = 0.1;
   end_game.end_exposure = 0.8;
+  FrontierConfig finish;  // aims at 99%: the 98% episodes end on the way, the 100% ones carry on past it
+  finish.finish_target = 0.99;
   std::vector<FrontierConfig> configs{FrontierConfig{FrontierMode::kNearest, CostUtilityForm::kExp, 0.3},
                                       FrontierConfig{FrontierMode::kCostUtility, CostUtilityForm::kExp, 0.3},
                                       tour_config(1, 1),
@@ -322,6 +346,7 @@ TEST(FrontierPlanner, NeverCollidesAndAlwaysFinishesOnReachableMaps) {
                                       hysteresis,
                                       return_walk,
                                       rooms,
+                                      finish,
                                       greedy};
   for (const FrontierConfig& config : configs) {
     for (unsigned seed = 0; seed < 6; ++seed) {
@@ -385,6 +410,11 @@ TEST(FrontierPlanner, RejectsBadConfig) {
   c = FrontierConfig{};
   c.room_max_doors = 0;
   EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  for (const double t : {-0.1, 1.5}) {
+    c = FrontierConfig{};
+    c.finish_target = t;
+    EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument) << t;
+  }
 }
 
 TEST(DistanceField, MultiSourceGivesTheDistanceToTheNearestSource) {
