@@ -1,5 +1,7 @@
 // surveyor train --local: one-process PPO training (every component but the transport).
 //   surveyor train --local --maps train.mapset --target 0.98 [--config ppo.yaml] [--key=value ...]
+// surveyor export-policy: a policy checkpoint without its optimiser state, for shipping and serving.
+//   surveyor export-policy --checkpoint runs/x/checkpoints/latest.safetensors --out deploy/models/x.safetensors
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -74,6 +76,25 @@ int run_train(CLI::App& cmd, const TrainOptions& o) {
   return 0;
 }
 
+struct ExportOptions {
+  std::string checkpoint;
+  std::string out;
+};
+
+// Weights, config, counters and the run's labels are kept (eval --checkpoint needs nothing else); the Adam
+// moments, two thirds of a training checkpoint, are dropped, so the export cannot be resumed.
+int run_export_policy(const ExportOptions& o) {
+  if (o.checkpoint.empty() || o.out.empty())
+    throw std::invalid_argument("export-policy: --checkpoint FILE and --out FILE are required");
+  if (std::filesystem::exists(o.out) && std::filesystem::equivalent(o.checkpoint, o.out))
+    throw std::invalid_argument(fmt::format("export-policy: --out {} is the checkpoint itself", o.out));
+  const learner::LoadedPolicy loaded = learner::load_policy_checkpoint(o.checkpoint, 1);
+  learner::save_policy_checkpoint(o.out, *loaded.policy, nullptr, loaded.info);
+  fmt::print("wrote {} ({} bytes; {} has {}): weights, config and counters, no optimiser state\n", o.out,
+             std::filesystem::file_size(o.out), o.checkpoint, std::filesystem::file_size(o.checkpoint));
+  return 0;
+}
+
 }  // namespace
 
 void add_train_command(CLI::App& app, CommandTable& table) {
@@ -91,6 +112,12 @@ void add_train_command(CLI::App& app, CommandTable& table) {
   cmd->add_flag("--help-config", o->help_config, "list every PPO config field with its default");
   cmd->allow_extras();
   table.add(cmd, [o, cmd] { return run_train(*cmd, *o); });
+
+  auto e = std::make_shared<ExportOptions>();
+  CLI::App* exp = app.add_subcommand("export-policy", "copy a policy checkpoint without its optimiser state (to ship)");
+  exp->add_option("--checkpoint", e->checkpoint, "policy checkpoint (.safetensors) written by training");
+  exp->add_option("--out", e->out, "file to write (not the checkpoint itself)");
+  table.add(exp, [e] { return run_export_policy(*e); });
 }
 
 }  // namespace surveyor::tools

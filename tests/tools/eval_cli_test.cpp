@@ -1,5 +1,6 @@
 // The real `surveyor eval`, `tune-frontier` and `train` binaries end to end on tiny inputs, and every
 // bad input exits 1 with a message naming the file or the option.
+#include <filesystem>
 #include <string>
 
 #include <fmt/format.h>
@@ -180,6 +181,32 @@ TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAl
                      "'predictor' = " + shipped_predictor() + " needs goal actions");
 }
 
+// The shipped ppo+pred policies load and plan from the repository root with no flag but the checkpoint (they
+// name their predictor relative to it), on a map of their kind at their target.
+TEST(ShippedModels, EveryPpoPredPolicyEvaluatesFromItsCheckpointAlone) {
+  TempDir dir;
+  struct InSourceDir {  // back to the test's directory however the test ends
+    std::filesystem::path before = std::filesystem::current_path();
+    InSourceDir() { std::filesystem::current_path(SURVEYOR_TEST_SOURCE_DIR); }
+    ~InSourceDir() { std::filesystem::current_path(before); }
+  } in_source_dir;
+  for (const char* kind : {"d1", "d2"}) {
+    const std::string set = dir.file(std::string(kind) + ".maps").string();
+    ASSERT_EQ(
+        run_surveyor(dir, fmt::format("maps generate --kind {} --count 1 --seed 1000 --out {}", kind, set)).exit_code,
+        0);
+    for (const char* target : {"98", "85"}) {
+      const std::string ckpt = fmt::format("deploy/models/ppo_pred_{}_{}.safetensors", kind, target);
+      const auto r =
+          run_surveyor(dir, fmt::format("eval --maps {} --planner ppo+pred --checkpoint {} --target 0.{} --threads 1",
+                                        set, ckpt, target));
+      EXPECT_EQ(r.exit_code, 0) << ckpt << "\n" << r.output;
+      EXPECT_NE(r.output.find(fmt::format("predictor predictor_{}.safetensors", kind)), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("success 100.00%"), std::string::npos) << ckpt << "\n" << r.output;
+    }
+  }
+}
+
 TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
   TempDir dir;
   const std::string set = make_set(dir, 4);
@@ -215,6 +242,33 @@ TEST(TrainCli, ShortLocalRunWritesMetricsAndACheckpointThatResumes) {
                             dir.file("c.png").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("c.png")));
+  // An export drops the optimiser state (2/3 of the file) and evaluates move for move as the checkpoint.
+  const std::string exported = dir.file("exported.safetensors").string();
+  r = run_surveyor(dir, "export-policy --checkpoint " + ckpt + " --out " + exported);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LT(std::filesystem::file_size(exported), std::filesystem::file_size(ckpt) / 2);
+  const std::string a = dir.file("a.json").string();
+  const std::string b = dir.file("b.json").string();
+  ASSERT_EQ(run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt +
+                                  " --target 0.85 --max-steps 50 --json " + a)
+                .exit_code,
+            0);
+  ASSERT_EQ(run_surveyor(dir, "eval --maps " + set + " --planner ppo --checkpoint " + exported +
+                                  " --target 0.85 --max-steps 50 --json " + b)
+                .exit_code,
+            0);
+  const auto ja = nlohmann::json::parse(read_file(a));
+  const auto jb = nlohmann::json::parse(read_file(b));
+  ASSERT_EQ(ja.at("episodes").size(), jb.at("episodes").size());
+  for (std::size_t i = 0; i < ja.at("episodes").size(); ++i) {
+    EXPECT_EQ(ja["episodes"][i].at("exposure_curve"), jb["episodes"][i].at("exposure_curve")) << i;
+  }
+  expect_cli_failure(dir, "train --local --maps " + set + " --run-dir " + run + " --resume " + exported,
+                     "no optimiser state");
+  expect_cli_failure(dir, "export-policy --checkpoint " + dir.file("nope.safetensors").string() + " --out x.st",
+                     "nope.safetensors");
+  expect_cli_failure(dir, "export-policy --checkpoint " + ckpt + " --out " + ckpt, "is the checkpoint itself");
+  expect_cli_failure(dir, "export-policy --checkpoint " + ckpt, "--out FILE");
   expect_cli_failure(dir, "eval --maps " + set + " --planner ppo", "needs --checkpoint");
   expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + dir.write("junk.st", "junk").string(),
                      "junk.st");
