@@ -170,17 +170,14 @@ double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, s
 
 double FrontierPlanner::path_score(const PlannerInput& input, int goal, double* gain) {
   const std::int32_t to_goal = field_.distance(goal);
-  if (pocket_cells_.empty()) {
-    const double u = path_utility(input, goal);
-    if (gain != nullptr) *gain = u;
-    return score(u, to_goal);
-  }
-  collect_virtual_ = true;
+  const bool charged = !pocket_cells_.empty();  // the return walk needs the cells the path exposes
+  collect_virtual_ = charged;
   virtual_cells_.clear();
   const double u = path_utility(input, goal);
+  collect_virtual_ = false;
   if (gain != nullptr) *gain = u;
   const double s = score(u, to_goal);
-  collect_virtual_ = false;
+  if (!charged) return s;
   // The pocket cells the path would expose are not left behind; the others are charged the walk back from
   // the goal to the nearest pocket viewpoint.
   const std::int32_t back = pocket_field_.distance(goal);
