@@ -86,9 +86,9 @@ struct ExportOptions {
 int run_export_policy(const ExportOptions& o) {
   if (o.checkpoint.empty() || o.out.empty())
     throw std::invalid_argument("export-policy: --checkpoint FILE and --out FILE are required");
+  const learner::LoadedPolicy loaded = learner::load_policy_checkpoint(o.checkpoint, 1);  // names a bad file
   if (std::filesystem::exists(o.out) && std::filesystem::equivalent(o.checkpoint, o.out))
     throw std::invalid_argument(fmt::format("export-policy: --out {} is the checkpoint itself", o.out));
-  const learner::LoadedPolicy loaded = learner::load_policy_checkpoint(o.checkpoint, 1);
   learner::save_policy_checkpoint(o.out, *loaded.policy, nullptr, loaded.info);
   fmt::print("wrote {} ({} bytes; {} has {}): weights, config and counters, no optimiser state\n", o.out,
              std::filesystem::file_size(o.out), o.checkpoint, std::filesystem::file_size(o.checkpoint));
