@@ -25,6 +25,46 @@ void for_each_4_neighbour(int c, int w, int h, F&& f) {
   if (y > 0) f(c - w);
 }
 
+// A short open tour over nodes 0..n-1 from a start: nearest neighbour, then 2-opt until no reversal helps (at
+// most 50 rounds). cost(a, b) is the edge a -> b, a == -1 the start. The order goes to p; returns its length.
+template <typename Cost>
+std::int64_t open_tour(int n, Cost cost, std::vector<int>& p) {
+  p.clear();
+  std::vector<bool> used(static_cast<std::size_t>(n), false);
+  int current = -1;
+  std::int64_t length = 0;
+  for (int step = 0; step < n; ++step) {
+    int best = -1;
+    for (int j = 0; j < n; ++j) {
+      if (!used[static_cast<std::size_t>(j)] && (best < 0 || cost(current, j) < cost(current, best))) best = j;
+    }
+    used[static_cast<std::size_t>(best)] = true;
+    p.push_back(best);
+    length += cost(current, best);
+    current = best;
+  }
+  bool improved = true;
+  for (int round = 0; improved && round < 50; ++round) {
+    improved = false;
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const int before = i == 0 ? -1 : p[static_cast<std::size_t>(i - 1)];
+        const int after = j + 1 < n ? p[static_cast<std::size_t>(j + 1)] : -2;
+        const int pi = p[static_cast<std::size_t>(i)];
+        const int pj = p[static_cast<std::size_t>(j)];
+        const std::int64_t old_cost = std::int64_t{cost(before, pi)} + (after >= 0 ? cost(pj, after) : 0);
+        const std::int64_t new_cost = std::int64_t{cost(before, pj)} + (after >= 0 ? cost(pi, after) : 0);
+        if (new_cost < old_cost) {
+          std::reverse(p.begin() + i, p.begin() + j + 1);
+          length += new_cost - old_cost;
+          improved = true;
+        }
+      }
+    }
+  }
+  return length;
+}
+
 }  // namespace
 
 FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config), lambda_(config.lambda) {
@@ -60,6 +100,14 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
     throw std::invalid_argument(fmt::format("frontier: room_max_doors {} must be >= 1", config.room_max_doors));
   if (!(config.finish_target >= 0.0 && config.finish_target <= 1.0))
     throw std::invalid_argument(fmt::format("frontier: finish_target {} is outside [0, 1]", config.finish_target));
+  if (!(config.tour_weight >= 0.0))
+    throw std::invalid_argument(fmt::format("frontier: tour_weight {} must be >= 0", config.tour_weight));
+  if (config.tour_weight_cluster_size < 1)
+    throw std::invalid_argument(
+        fmt::format("frontier: tour_weight_cluster_size {} must be >= 1", config.tour_weight_cluster_size));
+  if (config.tour_weight_min_cells < 1)
+    throw std::invalid_argument(
+        fmt::format("frontier: tour_weight_min_cells {} must be >= 1", config.tour_weight_min_cells));
   if (std::isnan(config.end_lambda))
     throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
@@ -81,6 +129,9 @@ std::string FrontierPlanner::name() const {
   if (config_.finish_target > 0.0) extras += fmt::format(", finish at {:g}", config_.finish_target);
   if (config_.return_weight > 0.0)
     extras += fmt::format(", return walk {:g}/{}", config_.return_weight, config_.pocket_radius);
+  if (prices_tour())
+    extras += fmt::format(", tour weight {:g}/{}/{}", config_.tour_weight, config_.tour_weight_cluster_size,
+                          config_.tour_weight_min_cells);
   if (config_.room_factor > 0.0)
     extras += fmt::format(", rooms {:g}/{}/{}/{}", config_.room_factor, config_.room_radius, config_.room_min_gain,
                           config_.room_max_doors);
@@ -171,7 +222,7 @@ double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, s
 double FrontierPlanner::path_score(const PlannerInput& input, int goal, double* gain) {
   const std::int32_t to_goal = field_.distance(goal);
   const bool charged = !pocket_cells_.empty();  // the return walk needs the cells the path exposes
-  collect_virtual_ = charged;
+  collect_virtual_ = charged || prices_tour();  // so does the tour weight (act())
   virtual_cells_.clear();
   const double u = path_utility(input, goal);
   collect_virtual_ = false;
@@ -377,16 +428,16 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
   return focus;
 }
 
-void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
+void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k, int max_cells) {
   const int w = k.width();
   const int h = k.height();
   cluster_of_.assign(static_cast<std::size_t>(w * h), -1);
   clusters_.clear();
   auto at = [&](int i) -> int& { return cluster_of_[static_cast<std::size_t>(i)]; };
   // Frontier clusters: grown breadth-first over 8-connected reachable frontier cells, seeds in row-major
-  // order, each stopping at tour_cluster_size cells. The clusters depend on the map only, not on where
-  // the agent stands, so they stay the same while the agent walks through known cells.
-  const auto max_size = static_cast<std::size_t>(config_.tour_cluster_size);
+  // order, each stopping at max_cells cells. The clusters depend on the map only, not on where the agent
+  // stands, so they stay the same while the agent walks through known cells.
+  const auto max_size = static_cast<std::size_t>(max_cells);
   for (int seed = 0; seed < w * h; ++seed) {
     if (at(seed) != -1 || field_.distance(seed) == DistanceField::kUnreachable || !is_frontier(k, seed % w, seed / w))
       continue;
@@ -432,41 +483,12 @@ void FrontierPlanner::build_clusters(const sim::KnowledgeMap& k) {
 }
 
 void FrontierPlanner::order_tour(int n) {
-  // Open tour from the agent over tour_nodes_[0..n): nearest neighbour, then 2-opt until no reversal helps.
+  // Open tour from the agent over tour_nodes_[0..n).
   auto cost = [&](int a, int b) {  // a == -1: the agent
     return a < 0 ? start_edge_[static_cast<std::size_t>(b)] : edge_[static_cast<std::size_t>(a * n + b)];
   };
   std::vector<int>& p = queue_;  // positions 0..n-1 into tour_nodes_
-  p.clear();
-  std::vector<bool> used(static_cast<std::size_t>(n), false);
-  int current = -1;
-  for (int step = 0; step < n; ++step) {
-    int best = -1;
-    for (int j = 0; j < n; ++j) {
-      if (!used[static_cast<std::size_t>(j)] && (best < 0 || cost(current, j) < cost(current, best))) best = j;
-    }
-    used[static_cast<std::size_t>(best)] = true;
-    p.push_back(best);
-    current = best;
-  }
-  bool improved = true;
-  for (int round = 0; improved && round < 50; ++round) {
-    improved = false;
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        const int before = i == 0 ? -1 : p[static_cast<std::size_t>(i - 1)];
-        const int after = j + 1 < n ? p[static_cast<std::size_t>(j + 1)] : -2;
-        const int pi = p[static_cast<std::size_t>(i)];
-        const int pj = p[static_cast<std::size_t>(j)];
-        const std::int32_t old_cost = cost(before, pi) + (after >= 0 ? cost(pj, after) : 0);
-        const std::int32_t new_cost = cost(before, pj) + (after >= 0 ? cost(pi, after) : 0);
-        if (new_cost < old_cost) {
-          std::reverse(p.begin() + i, p.begin() + j + 1);
-          improved = true;
-        }
-      }
-    }
-  }
+  open_tour(n, cost, p);
   std::vector<int> ordered(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     ordered[static_cast<std::size_t>(i)] = tour_nodes_[static_cast<std::size_t>(p[static_cast<std::size_t>(i)])];
@@ -475,7 +497,7 @@ void FrontierPlanner::order_tour(int n) {
 
 int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
-  build_clusters(k);
+  build_clusters(k, config_.tour_cluster_size);
   const int clusters = static_cast<int>(clusters_.size());
   gains_.clear();
   if (clusters == 0) return -1;
@@ -556,6 +578,69 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   }
   order_tour(n);
   return tour_nodes_[0];
+}
+
+void FrontierPlanner::begin_tour_to_go(const sim::KnowledgeMap& k) {
+  build_clusters(k, config_.tour_weight_cluster_size);
+  const int clusters = static_cast<int>(clusters_.size());
+  std::vector<int>& cells = count_;  // per cluster: its unknown cells
+  cells.assign(static_cast<std::size_t>(clusters), 0);
+  for (std::size_t c = 0; c < cluster_of_.size(); ++c) {
+    if (cluster_of_[c] >= 0 && k.is_unknown(static_cast<int>(c))) ++cells[static_cast<std::size_t>(cluster_of_[c])];
+  }
+  cluster_stop_.assign(static_cast<std::size_t>(clusters), -1);
+  tour_stops_.clear();
+  stop_cells_.clear();
+  for (int c = 0; c < clusters; ++c) {
+    if (cells[static_cast<std::size_t>(c)] < config_.tour_weight_min_cells) continue;
+    cluster_stop_[static_cast<std::size_t>(c)] = static_cast<int>(tour_stops_.size());
+    tour_stops_.push_back(c);
+    stop_cells_.push_back(cells[static_cast<std::size_t>(c)]);
+  }
+  const int n = static_cast<int>(tour_stops_.size());
+  if (cluster_field_.size() < static_cast<std::size_t>(n)) cluster_field_.resize(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a)
+    cluster_field_[static_cast<std::size_t>(a)].compute_multi(
+        k, clusters_[static_cast<std::size_t>(tour_stops_[static_cast<std::size_t>(a)])]);
+  // Edges: the steps between the nearest frontier cells of two stops (unreachable pairs cannot occur: every
+  // cluster is made of reachable cells).
+  edge_.assign(static_cast<std::size_t>(n * n), 0);
+  for (int a = 0; a < n; ++a) {
+    const DistanceField& fa = cluster_field_[static_cast<std::size_t>(a)];
+    for (int b = 0; b < n; ++b) {
+      if (a == b) continue;
+      std::int32_t e = std::numeric_limits<std::int32_t>::max();
+      for (const int f : clusters_[static_cast<std::size_t>(tour_stops_[static_cast<std::size_t>(b)])]) {
+        const std::int32_t d = fa.distance(f);
+        if (d >= 0) e = std::min(e, d);
+      }
+      edge_[static_cast<std::size_t>(a * n + b)] = e;
+    }
+  }
+}
+
+std::int64_t FrontierPlanner::tour_to_go(int goal) {
+  const int n = static_cast<int>(tour_stops_.size());
+  stop_covered_.assign(static_cast<std::size_t>(n), 0);
+  for (const int c : virtual_cells_) {
+    const int cluster = cluster_of_[static_cast<std::size_t>(c)];
+    if (cluster < 0) continue;
+    const int stop = cluster_stop_[static_cast<std::size_t>(cluster)];
+    if (stop >= 0) ++stop_covered_[static_cast<std::size_t>(stop)];
+  }
+  std::vector<int>& left = queue_;  // the stops the path to goal leaves
+  left.clear();
+  for (int a = 0; a < n; ++a) {
+    if (2 * stop_covered_[static_cast<std::size_t>(a)] < stop_cells_[static_cast<std::size_t>(a)]) left.push_back(a);
+  }
+  auto cost = [&](int a, int b) -> std::int32_t {
+    if (a < 0) {
+      const std::int32_t d = cluster_field_[static_cast<std::size_t>(left[static_cast<std::size_t>(b)])].distance(goal);
+      return d < 0 ? std::numeric_limits<std::int16_t>::max() : d;
+    }
+    return edge_[static_cast<std::size_t>(left[static_cast<std::size_t>(a)] * n + left[static_cast<std::size_t>(b)])];
+  };
+  return open_tour(static_cast<int>(left.size()), cost, stop_order_);
 }
 
 std::vector<int> FrontierPlanner::ranked_goals(const PlannerInput& input, int count) {
@@ -709,10 +794,25 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
                       });
     best_score = -std::numeric_limits<double>::infinity();
     path_gains_.assign(k_top, 0.0);
+    const bool priced = prices_tour();
+    if (priced) begin_tour_to_go(k);
+    tour_costs_.clear();
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;
-      const double s = path_score(input, i, &path_gains_[c]);
-      candidates_[c].score = s;
+      candidates_[c].score = path_score(input, i, &path_gains_[c]);
+      // path_score left the cells of the path to i in virtual_cells_ (collect_virtual_ is on when priced).
+      if (priced) tour_costs_.push_back(field_.distance(i) + tour_to_go(i));
+    }
+    if (priced) {
+      const std::int64_t least = *std::min_element(tour_costs_.begin(), tour_costs_.end());
+      for (std::size_t c = 0; c < k_top; ++c) {
+        candidates_[c].factor = std::exp(-config_.tour_weight * static_cast<double>(tour_costs_[c] - least));
+        candidates_[c].score *= candidates_[c].factor;
+      }
+    }
+    for (std::size_t c = 0; c < k_top; ++c) {
+      const int i = candidates_[c].cell;
+      const double s = candidates_[c].score;
       if (s > best_score || (s == best_score && i == previous_goal_)) {
         best = i;
         best_score = s;
@@ -732,7 +832,9 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       best_score = -std::numeric_limits<double>::infinity();
       for (std::size_t c = 0; c < l_top; ++c) {
         const int i = firsts[c].cell;
-        const double s = firsts[c].score + config_.lookahead_weight * second_goal_score(input, i, k_top);
+        // The tour weight's factor prices the pair: the second goal comes after the first's detour too.
+        const double s =
+            firsts[c].score + firsts[c].factor * config_.lookahead_weight * second_goal_score(input, i, k_top);
         lookahead_scores_.push_back(Candidate{s, i});
         if (s > best_score || (s == best_score && i == previous_goal_)) {
           best = i;

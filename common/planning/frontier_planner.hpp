@@ -75,6 +75,18 @@
 // anything. When some of the path-gain goals would expose at least that many cells along their path (the
 // rays' optimistic count: unknown cells as open), the nearest of them is the goal (ties: the higher path
 // score), whatever the other goals would expose beyond the target.
+// `tour_weight` mu > 0 prices the rest of the episode into the choice (on by default, mu 0.03; docs/RESULTS.md,
+// "Tuning"), in steps rather than in discounted cells, for the walk back to what a goal leaves behind:
+//  - the frontier is cut into clusters of at most `tour_weight_cluster_size` cells and every unknown cell is
+//    given to its nearest cluster (as the tour above); a cluster holding at least `tour_weight_min_cells`
+//    unknown cells is a stop;
+//  - for each of the path-gain goals g, the stops the path to g would expose at least half of are
+//    dropped, and the rest are toured from g (nearest neighbour, then 2-opt; edges: shortest-path steps between
+//    clusters); C(g) = steps to g + that tour's length;
+//  - g's path score, and the second goal's score after it in the lookahead, are multiplied by
+//    exp(-mu * (C(g) - min C)), so a goal that leaves a pocket off the way of the rest pays for the detour it
+//    implies. It applies in the exp form without the tour only (the factor is a discount by steps, and the
+//    tour has its own order); the linear and rate forms and the tour ignore it.
 // It then takes the first step of a shortest path. Paths run over known free cells only and obey the
 // move rule, so the planner never collides; replanning every step means it reacts to every new cell.
 // Ties go to the previous goal, then to the nearer cell, then to the lower cell index, so there is no
@@ -116,6 +128,9 @@ struct FrontierConfig {
   int room_min_gain = 4;          // rooms: a started room's best goal must expose at least this many cells
   int room_max_doors = 2;         // rooms: a region with more known doors is a hub (a corridor), not a room
   double finish_target = 0.0;     // > 0: the episode's target exposure; the nearest goal that would finish it wins
+  double tour_weight = 0.03;      // > 0: path-gain goals lose exp(-this * the extra steps of the tour they leave)
+  int tour_weight_cluster_size = 16;  // tour weight: frontier clusters of at most this many cells
+  int tour_weight_min_cells = 30;     // tour weight: clusters holding fewer unknown cells are not tour stops
 };
 
 class FrontierPlanner final : public Planner {
@@ -145,6 +160,11 @@ class FrontierPlanner final : public Planner {
 
  private:
   [[nodiscard]] double score(double utility, int cost) const;
+  // Whether the tour weight applies (the exp form, no tour).
+  [[nodiscard]] bool prices_tour() const {
+    return config_.tour_weight > 0.0 && config_.mode == FrontierMode::kCostUtility &&
+           config_.form == CostUtilityForm::kExp && config_.tour_cluster_size == 0;
+  }
   void begin_count(const sim::KnowledgeMap& k);      // starts a fresh "each cell once" count
   int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
   // The pocket-weighted utility of what count_from counted since begin_count.
@@ -169,12 +189,17 @@ class FrontierPlanner final : public Planner {
   [[nodiscard]] bool is_door(const sim::KnowledgeMap& k, int x, int y) const;
   // Tour mode: builds clusters_, labels unknown cells, and returns the first cluster of the tour (-1: none).
   int tour_first_cluster(const PlannerInput& input);
-  void build_clusters(const sim::KnowledgeMap& k);
+  void build_clusters(const sim::KnowledgeMap& k, int max_cells);
   void order_tour(int n);
+  // Tour weight: clusters, stops and their distance fields for this step (tour_stops_ empty: none).
+  void begin_tour_to_go(const sim::KnowledgeMap& k);
+  // Tour weight: steps from `goal` over the stops the cells in virtual_cells_ (the path to goal) leave.
+  std::int64_t tour_to_go(int goal);
 
   struct Candidate {
     double score;
     int cell;
+    double factor = 1.0;  // tour weight: the factor the path-gain score was priced by
   };
   struct ClusterGain {  // tour mode: a candidate cell's rays would cross `gain` unknown cells of `cluster`
     int cell;
@@ -235,6 +260,13 @@ class FrontierPlanner final : public Planner {
   std::vector<std::int32_t> start_edge_;      // [n] agent-to-cluster steps
   std::vector<int> queue_;
   std::vector<ClusterGain> gains_;  // every (candidate, cluster) pair with a gain, candidates by distance
+  // Tour weight buffers.
+  std::vector<int> tour_stops_;           // clusters that are stops this step
+  std::vector<int> stop_cells_;           // per stop: its unknown cells
+  std::vector<int> stop_covered_;         // per stop: of them, on the path of the goal being priced
+  std::vector<int> stop_order_;           // scratch: the tour order of the stops left
+  std::vector<int> cluster_stop_;         // per cluster: its stop index (-1: not a stop)
+  std::vector<std::int64_t> tour_costs_;  // per path-gain goal: steps to it plus its tour
 };
 
 }  // namespace surveyor::planning

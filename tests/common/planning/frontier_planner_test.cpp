@@ -144,7 +144,8 @@ Cell first_goal(const FrontierConfig& config, const DrawnState& s) {
 
 TEST(FrontierPlanner, PocketBonusFinishesThePocketBesideTheAgentFirst) {
   const DrawnState s = alcove_and_room();
-  FrontierConfig c;  // defaults: no pocket bonus
+  FrontierConfig c;     // defaults: no pocket bonus
+  c.tour_weight = 0.0;  // which prices the walk to the alcove away from the room (the alcove is too small a stop)
   EXPECT_GT(first_goal(c, s).x, s.agent.x) << "without the bonus a step towards the doorway wins";
   c.pocket_bonus = 6.0;
   c.pocket_radius = 10;  // the alcove's viewpoints are 7-10 steps away; the room's reach 20 and more
@@ -168,6 +169,25 @@ TEST(FrontierPlanner, ReturnWalkCostFinishesThePocketTheDoorwayGoalWouldLeaveBeh
   c.pocket_radius = 10;
   c.return_weight = 2.0;  // too small a charge to outweigh the doorway
   EXPECT_GT(first_goal(c, s).x, s.agent.x);
+}
+
+TEST(FrontierPlanner, TourWeightFinishesThePocketTheDoorwayGoalWouldLeaveOffTheWay) {
+  const DrawnState s = alcove_and_room();
+  FrontierConfig c;
+  c.tour_weight = 0.0;
+  ASSERT_GT(first_goal(c, s).x, s.agent.x) << "without the weight a step towards the doorway wins";
+  c.tour_weight = 1.0;
+  c.tour_weight_min_cells = 1;  // the alcove's 2 cells make a stop
+  EXPECT_LT(first_goal(c, s).x, s.agent.x) << "leaving the alcove adds the walk back to the tour";
+  c.tour_weight_min_cells = 3;  // the alcove is no stop (nor with the default 30): both goals leave the same tour
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.tour_weight_min_cells = 1;
+  c.tour_weight = 0.01;  // too small a weight to outweigh the doorway
+  EXPECT_GT(first_goal(c, s).x, s.agent.x);
+  c.tour_weight = 1.0;
+  EXPECT_NE(FrontierPlanner(c).name().find("tour weight 1/16/1"), std::string::npos);
+  c.form = CostUtilityForm::kRate;  // the weight is a discount by steps: the exp form only
+  EXPECT_EQ(FrontierPlanner(c).name().find("tour weight"), std::string::npos);
 }
 
 TEST(FrontierPlanner, EndLambdaAppliesOnceTheKnownExposureReachesEndExposure) {
@@ -415,6 +435,15 @@ TEST(FrontierPlanner, RejectsBadConfig) {
     c.finish_target = t;
     EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument) << t;
   }
+  c = FrontierConfig{};
+  c.tour_weight = -0.1;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.tour_weight_cluster_size = 0;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
+  c = FrontierConfig{};
+  c.tour_weight_min_cells = 0;
+  EXPECT_THROW(FrontierPlanner{c}, std::invalid_argument);
 }
 
 TEST(DistanceField, MultiSourceGivesTheDistanceToTheNearestSource) {
