@@ -64,6 +64,13 @@ TEST(EvalCli, BadInputsExitOneNamingTheProblem) {
   expect_cli_failure(dir, "eval --maps " + set + " --return-weight -2", "return_weight -2");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --finish-targets 0 1.2", "--finish-targets 1.2");
   expect_cli_failure(dir, "eval --maps " + set + " --finish-target 1.2", "finish_target 1.2");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --tour-weights 0.03 -1", "--tour-weights -1 is < 0");
+  expect_cli_failure(dir, "eval --maps " + set + " --tour-weight -1", "tour_weight -1 must be >= 0");
+  expect_cli_failure(dir, "tune-frontier --maps " + set + " --tour-weight-cluster-sizes 16 0",
+                     "--tour-weight-cluster-sizes 0 is < 1");
+  expect_cli_failure(dir, "eval --maps " + set + " --tour-weight-cluster-size 0",
+                     "tour_weight_cluster_size 0 must be >= 1");
+  expect_cli_failure(dir, "eval --maps " + set + " --tour-weight-min-cells 0", "tour_weight_min_cells 0 must be >= 1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-factors 0.5 -1", "--room-factors -1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --room-max-doors 0", "--room-max-doors 0 is < 1");
   expect_cli_failure(dir, "tune-frontier --maps " + set + " --end-exposures 0.9 1.5",
