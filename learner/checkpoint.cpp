@@ -91,7 +91,10 @@ LoadedPolicy load_policy_checkpoint(const std::filesystem::path& path, int threa
   const nn::Metadata& m = loaded.metadata;
   try {
     ConfigTable table = ppo_config_table(out.info.config);
-    table.load_json(nlohmann::json::parse(field(m, "ppo.config", path)), path.string() + ": ppo.config");
+    const nlohmann::json config = nlohmann::json::parse(field(m, "ppo.config", path));
+    // Checkpoints written before the field existed were trained around a planner without the tour weight.
+    if (config.is_object() && !config.contains("planner_tour_weight")) out.info.config.planner_tour_weight = 0.0;
+    table.load_json(config, path.string() + ": ppo.config");
     validate(out.info.config);
     const nlohmann::json c = nlohmann::json::parse(field(m, "ppo.counters", path));
     out.info.counters.updates = c.at("updates").get<std::int64_t>();

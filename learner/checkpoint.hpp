@@ -1,7 +1,8 @@
 #pragma once
 // PPO checkpoints: the actor-critic and its Adam state in one safetensors file (common/models/model_io.hpp),
 // with metadata that makes it self-contained for use and for resuming:
-//   "ppo.config"    the full PPO config as JSON (observation settings included, so eval needs no flag)
+//   "ppo.config"    the full PPO config as JSON (observation settings included, so eval needs no flag; the
+//                   frontier planner it was trained around too: one without planner_tour_weight is read as 0)
 //   "ppo.counters"  updates, env steps, policy version, the RNG streams (sampling, shuffling, envs) and the
 //                   running episodes (map, start, actions so far: replayed on resume, so resuming continues
 //                   exactly as the uninterrupted run would)

@@ -111,7 +111,7 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
   std::vector<std::unique_ptr<planning::FrontierPlanner>> planners;
   planners.reserve(un);
   for (int i = 0; i < n; ++i)
-    planners.push_back(std::make_unique<planning::FrontierPlanner>(planning::FrontierConfig{}));
+    planners.push_back(std::make_unique<planning::FrontierPlanner>(hint_planner_config(config)));
   const int steps = static_cast<int>((config.bc_steps + n - 1) / n);
   Demonstrations d;
   d.observation_size = envs.observation_size();

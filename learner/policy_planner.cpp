@@ -11,7 +11,7 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
     : policy_(std::move(policy)),
       options_(options),
       fallback_(options.fallback),
-      hint_planner_(hint_planner_config()),
+      hint_planner_(policy_->goal_actions().ranking),
       rng_(options.seed),
       goals_(policy_->goal_actions()) {
   const sim::ObservationConfig& o = policy_->observation();
@@ -22,7 +22,8 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
 std::string PolicyPlanner::name() const {
   std::string n = options_.sample ? "ppo (sampled)" : "ppo (greedy)";
   if (policy_->goal_actions().enabled())
-    n += fmt::format(", goal actions (<= {} moves each)", policy_->goal_actions().max_moves);
+    n += fmt::format(", goal actions (<= {} moves each, ranked with tour weight {})", policy_->goal_actions().max_moves,
+                     policy_->goal_actions().ranking.tour_weight);
   if (policy_->uses_hints()) n += fmt::format(", frontier prior {}", policy_->hint_weight());
   if (options_.fallback_after > 0)
     n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);

@@ -1,5 +1,6 @@
 #include "learner/ppo_config.hpp"
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 
@@ -12,10 +13,11 @@
 
 namespace surveyor::learner {
 
-std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config) {
+std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config,
+                                         const planning::FrontierConfig& planner_config) {
   sim::MappingEnv env(env_config);
   env.reset(map, map.start);
-  planning::FrontierPlanner planner(planning::FrontierConfig{});
+  planning::FrontierPlanner planner(planner_config);
   std::vector<std::uint8_t> moves;
   while (!env.done()) {
     const std::optional<int> a = planner.act({env.knowledge(), env.agent(), env.rays()});
@@ -32,7 +34,11 @@ predict::Thresholds prediction_thresholds(predict::Thresholds checkpoint, double
   return checkpoint;
 }
 
-planning::FrontierConfig hint_planner_config() { return planning::FrontierConfig{}; }
+planning::FrontierConfig hint_planner_config(const PpoConfig& config) {
+  planning::FrontierConfig planner;
+  planner.tour_weight = config.planner_tour_weight;
+  return planner;
+}
 
 std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network, const PpoConfig& config) {
   const rl::VecEnvConfig v = vec_env_config(config, 1, 0);
@@ -68,6 +74,8 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("predictor_delta_obstacle", &c.predictor_delta_obstacle,
         "ppo+pred: delta_obstacle (-1 = the predictor checkpoint's)");
   t.add("predict_every_cells", &c.predict_every_cells, "ppo+pred: re-run the predictor after this many new cells");
+  t.add("planner_tour_weight", &c.planner_tour_weight,
+        "tour weight of the frontier planner that ranks goal actions, hints the prior and teaches (>= 0)");
   t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
@@ -150,6 +158,8 @@ void validate(const PpoConfig& c) {
     if (value != -1.0 && !(value >= 0.0 && value <= 1.0)) bad(field, value, "is outside [0, 1] (or -1)");
   }
   if (c.predict_every_cells < 1) bad("predict_every_cells", c.predict_every_cells, "must be >= 1");
+  if (!(c.planner_tour_weight >= 0.0 && std::isfinite(c.planner_tour_weight)))
+    bad("planner_tour_weight", c.planner_tour_weight, "must be finite and >= 0");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -185,10 +195,12 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.random_start = c.random_start;
   v.threads = c.env_threads;
   v.goal_actions.max_moves = c.goal_max_moves;
-  v.goal_actions.ranking = hint_planner_config();
+  v.goal_actions.ranking = hint_planner_config(c);
   v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
   if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
-    v.hint_planner = [] { return std::make_unique<planning::FrontierPlanner>(hint_planner_config()); };
+    v.hint_planner = [planner = hint_planner_config(c)] {
+      return std::make_unique<planning::FrontierPlanner>(planner);
+    };
   }
   if (!c.predictor.empty()) {
     v.prediction = [path = c.predictor, delta_free = c.predictor_delta_free,
@@ -206,7 +218,9 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
     v.endgame.fraction = c.endgame_fraction;
     v.endgame.min_exposure = c.endgame_min_exposure;
     v.endgame.max_exposure = c.endgame_max_exposure;
-    v.endgame.teacher = [env = v.env](const Map& map) { return frontier_moves(map, env); };
+    v.endgame.teacher = [env = v.env, planner = hint_planner_config(c)](const Map& map) {
+      return frontier_moves(map, env, planner);
+    };
   }
   return v;
 }

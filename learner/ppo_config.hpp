@@ -50,6 +50,11 @@ struct PpoConfig {
   double predictor_delta_free = -1.0;      // δ_free of the synthesised map (-1: the predictor checkpoint's)
   double predictor_delta_obstacle = -1.0;  // δ_obstacle (-1: the predictor checkpoint's)
   int predict_every_cells = 1;             // re-run the predictor after this many newly observed cells
+  // The frontier planner the policy is built around (hint_planner_config): it ranks the goal actions, gives
+  // the prior's hint and drives the demonstrations and end-game starts. It is the planner's defaults but for
+  // the tour weight, kept here so a checkpoint ranks goals as it was trained even after the planner's default
+  // changes; checkpoints older than this field were trained with 0 (learner/checkpoint.hpp).
+  double planner_tour_weight = planning::FrontierConfig{}.tour_weight;
 
   int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.
@@ -99,15 +104,17 @@ struct PpoConfig {
 [[nodiscard]] ConfigTable ppo_config_table(PpoConfig& config);
 // Throws std::invalid_argument naming the first field whose value is out of range.
 void validate(const PpoConfig& config);
-// The frontier planner's moves from map.start until its episode ends (the end-game starts' teacher).
-[[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config);
+// The moves of a frontier planner with `planner` settings from map.start until its episode ends (the end-game
+// starts' teacher).
+[[nodiscard]] std::vector<std::uint8_t> frontier_moves(const Map& map, const sim::EnvConfig& env_config,
+                                                       const planning::FrontierConfig& planner);
 // A predictor checkpoint's δs with the config's overrides (a δ of -1 keeps the checkpoint's).
 [[nodiscard]] predict::Thresholds prediction_thresholds(predict::Thresholds checkpoint, double delta_free,
                                                         double delta_obstacle);
 // The settings of the frontier planner whose move is the action prior's hint (frontier_prior) and whose goals
 // the goal action space ranks: one place, so training (vec_env_config) and evaluation (PolicyPlanner, via
-// the policy's GoalActionConfig) use the same planner.
-[[nodiscard]] planning::FrontierConfig hint_planner_config();
+// the policy's GoalActionConfig) use the same planner: the planner's defaults with config.planner_tour_weight.
+[[nodiscard]] planning::FrontierConfig hint_planner_config(const PpoConfig& config);
 // The policy a PPO config implies around `network`: its observation settings and action prior.
 [[nodiscard]] std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network,
                                                       const PpoConfig& config);

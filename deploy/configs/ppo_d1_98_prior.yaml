@@ -13,6 +13,7 @@ collision_penalty: 2.0
 reward_scale: 0.005
 clip_vloss: false
 frontier_prior: 5.0          # the planner's move has probability e^5 / (e^5 + 7) = 95.5% at initialisation
+planner_tour_weight: 0       # the planner these policies were trained around (no tour weight); delete for today's default
 env_threads: 2               # the hint planner costs ~1 ms a step: step the envs on both cores
 obs_window: 64               # channel 0: full-resolution crop
 obs_global_window: 128       # channel 1: 128 x 128 crop, mean-pooled 2x

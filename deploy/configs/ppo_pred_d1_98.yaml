@@ -17,6 +17,7 @@ reward_scale: 0.005
 clip_vloss: false
 goal_max_moves: 16           # a goal of rank 1-7 is walked to for at most 16 moves
 frontier_prior: 4.0          # action 0 has probability e^4 / (e^4 + 7) = 88.6% at initialisation
+planner_tour_weight: 0       # the planner these policies were trained around (no tour weight); delete for today's default
 prior_kl_coef: 0.1
 env_threads: 2
 obs_window: 64               # channel 0: full-resolution crop of the synthesised map

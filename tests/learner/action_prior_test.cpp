@@ -93,7 +93,7 @@ TEST(ActionPrior, HintsAreTheFrontierPlannersMoves) {
   rl::VecEnvConfig v = vec_env_config(c, 1, 3);
   v.random_start = false;
   rl::VecEnv envs(v, maps);
-  const std::vector<std::uint8_t> expected = frontier_moves(maps[0], v.env);
+  const std::vector<std::uint8_t> expected = frontier_moves(maps[0], v.env, hint_planner_config(c));
   std::vector<std::uint8_t> taken;
   std::vector<rl::EpisodeStats> finished;
   std::vector<int> action(1);

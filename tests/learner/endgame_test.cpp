@@ -20,7 +20,7 @@ TEST(EndgameStarts, TheFrontierTeacherFinishesTheEpisode) {
   const Map map = d1_maps(1).front();
   PpoConfig c;
   const rl::VecEnvConfig v = vec_env_config(c, 1, 0);
-  const std::vector<std::uint8_t> moves = frontier_moves(map, v.env);
+  const std::vector<std::uint8_t> moves = frontier_moves(map, v.env, hint_planner_config(c));
   sim::MappingEnv env(v.env);
   env.reset(map, map.start);
   for (const std::uint8_t a : moves) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/maps/generate.hpp"
+#include "common/models/model_io.hpp"
 #include "common/planning/episode.hpp"
 #include "common/planning/frontier_planner.hpp"
 #include "common/rl/goal_actions.hpp"
@@ -179,7 +180,8 @@ TEST(GoalActions, AnUntrainedGreedyPolicyWithThePriorPlansAsTheFrontierPlanner) 
       EXPECT_EQ(a.path, b.path) << map.name << ", max_moves " << max_moves;
       EXPECT_TRUE(a.success);
     }
-    EXPECT_NE(ppo.name().find(fmt::format("goal actions (<= {} moves each)", max_moves)), std::string::npos)
+    EXPECT_NE(ppo.name().find(fmt::format("goal actions (<= {} moves each, ranked with tour weight 0.03)", max_moves)),
+              std::string::npos)
         << ppo.name();
   }
 }
@@ -227,6 +229,37 @@ TEST(GoalActions, MismatchedSettingsAreRefusedWithTheirNames) {
   const std::string path = ::testing::TempDir() + "goal_policy.safetensors";
   save_policy_checkpoint(path, *goal_policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});
   EXPECT_EQ(load_policy_checkpoint(path, 1).policy->goal_actions().max_moves, 8);
+}
+
+// The planner whose goals a policy ranks travels in its checkpoint, so a later change of the planner's default
+// does not change how a shipped policy decides; a checkpoint from before the field was trained around a planner
+// without the tour weight and loads with 0.
+TEST(GoalActions, ACheckpointRanksWithThePlannerItWasTrainedAround) {
+  PpoConfig c = goal_config(8, 4.0F);
+  c.planner_tour_weight = 0.01;
+  auto policy = make_policy(c, 1);
+  EXPECT_EQ(policy->goal_actions().ranking.tour_weight, 0.01);
+  const std::string path = ::testing::TempDir() + "ranking_policy.safetensors";
+  save_policy_checkpoint(path, *policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});
+  const LoadedPolicy loaded = load_policy_checkpoint(path, 1);
+  EXPECT_EQ(loaded.info.config.planner_tour_weight, 0.01);
+  EXPECT_EQ(loaded.policy->goal_actions().ranking.tour_weight, 0.01);
+  EXPECT_EQ(hint_planner_config(loaded.info.config).lookahead_top_k, planning::FrontierConfig{}.lookahead_top_k);
+
+  // The same file with the field taken out of its ppo.config, as the checkpoints written before it.
+  models::LoadedModel<models::ActorCritic> raw = models::load_actor_critic(path, 1);
+  nlohmann::json config = nlohmann::json::parse(raw.metadata.at("ppo.config"));
+  ASSERT_EQ(config.erase("planner_tour_weight"), 1U);
+  raw.metadata["ppo.config"] = config.dump();
+  const std::string old_path = ::testing::TempDir() + "ranking_policy_old.safetensors";
+  models::save_model(old_path, *raw.model, nullptr, raw.metadata);
+  const LoadedPolicy old = load_policy_checkpoint(old_path, 1);
+  EXPECT_EQ(old.info.config.planner_tour_weight, 0.0);
+  EXPECT_EQ(old.policy->goal_actions().ranking.tour_weight, 0.0);
+
+  PpoConfig bad = c;
+  bad.planner_tour_weight = -0.5;
+  EXPECT_EQ(testing::validation_message(bad), "config field 'planner_tour_weight' = -0.5 must be finite and >= 0");
 }
 
 }  // namespace

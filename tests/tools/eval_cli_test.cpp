@@ -210,6 +210,8 @@ TEST(ShippedModels, EveryPpoPredPolicyEvaluatesFromItsCheckpointAlone) {
       EXPECT_EQ(r.exit_code, 0) << ckpt << "\n" << r.output;
       EXPECT_NE(r.output.find(fmt::format("predictor predictor_{}.safetensors", kind)), std::string::npos) << r.output;
       EXPECT_NE(r.output.find("success 100.00%"), std::string::npos) << ckpt << "\n" << r.output;
+      // Trained before the planner's tour weight existed, they rank goals without it, as they were trained.
+      EXPECT_NE(r.output.find("ranked with tour weight 0)"), std::string::npos) << r.output;
     }
   }
 }
