@@ -65,6 +65,10 @@ std::int64_t open_tour(int n, Cost cost, std::vector<int>& p) {
   return length;
 }
 
+// The view cache's cells are dropped and cast afresh once it holds this many (entries re-cast as their cells
+// become known leave their old cells behind).
+constexpr std::size_t kMaxViewCells = std::size_t{1} << 20;
+
 }  // namespace
 
 FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config), lambda_(config.lambda) {
@@ -161,35 +165,78 @@ void FrontierPlanner::begin_count(const sim::KnowledgeMap& k) {
   pockets_ = 0;
 }
 
-int FrontierPlanner::count_from(const PlannerInput& input, int i) {
+void FrontierPlanner::begin_view(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
-  int gain = 0;
+  const auto cells = static_cast<std::size_t>(k.width() * k.height());
   const std::uint8_t* v = k.values();
-  const std::int32_t d = pocket_pass_ == PocketPass::kRecord ? field_.distance(i) : 0;
+  const sim::SensorConfig& sensor = input.rays.config();
+  bool refines = view_knowledge_.size() == cells && view_width_ == k.width() &&
+                 view_sensor_.num_rays == sensor.num_rays && view_sensor_.range == sensor.range &&
+                 view_cells_.size() < kMaxViewCells;
+  for (std::size_t c = 0; refines && c < cells; ++c) {
+    refines = view_knowledge_[c] == sim::kUnknownValue || view_knowledge_[c] == v[c];
+  }
+  view_knowledge_.assign(v, v + cells);
+  view_width_ = k.width();
+  view_sensor_ = sensor;
+  if (refines) return;
+  if (view_step_.size() != cells) {
+    view_step_.assign(cells, 0);
+    view_begin_.assign(cells, 0);
+    view_end_.assign(cells, 0);
+    view_generation_ = 0;
+  }
+  if (++view_generation_ == 0) {  // wrapped: clear so old entries cannot alias
+    std::fill(view_step_.begin(), view_step_.end(), 0);
+    view_generation_ = 1;
+  }
+  view_cells_.clear();
+}
+
+std::span<const int> FrontierPlanner::unknown_in_view(const PlannerInput& input, int i) {
+  const auto ci = static_cast<std::size_t>(i);
+  const sim::KnowledgeMap& k = input.knowledge;
+  const std::uint8_t* v = k.values();
+  if (view_step_[ci] == view_generation_) {
+    const std::span<const int> cached{view_cells_.data() + view_begin_[ci], view_end_[ci] - view_begin_[ci]};
+    if (std::all_of(cached.begin(), cached.end(), [v](int c) { return v[c] == sim::kUnknownValue; })) return cached;
+  }
+  view_step_[ci] = view_generation_;
+  view_begin_[ci] = static_cast<std::uint32_t>(view_cells_.size());
   sim::cast_rays(
       input.rays, i % k.width(), i / k.width(), k.width(), k.height(),
       [v](int c) { return v[c] == sim::kObstacleValue; },
       [&](int c) {
-        const auto cs = static_cast<std::size_t>(c);
-        if (v[c] != sim::kUnknownValue || stamp_[cs] == stamp_value_) return;
-        stamp_[cs] = stamp_value_;
-        if (!virtual_.empty() && virtual_[cs] != 0) return;  // lookahead: exposed on the way to the first goal
-        if (collect_virtual_) virtual_cells_.push_back(c);
-        ++gain;
-        if (pocket_pass_ == PocketPass::kRecord) {
-          // Candidates come by increasing distance: the first one to reach a cell is its nearest viewpoint,
-          // the last one its farthest.
-          if (far_step_[cs] != step_) {
-            near_[cs] = d;
-            near_cell_[cs] = i;
-            recorded_.push_back(c);
-          }
-          far_step_[cs] = step_;
-          far_[cs] = d;
-        } else if (pocket_pass_ == PocketPass::kCount && far_step_[cs] == step_ && far_[cs] <= config_.pocket_radius) {
-          ++pockets_;
-        }
+        if (v[c] == sim::kUnknownValue) view_cells_.push_back(c);
       });
+  view_end_[ci] = static_cast<std::uint32_t>(view_cells_.size());
+  return {view_cells_.data() + view_begin_[ci], view_end_[ci] - view_begin_[ci]};
+}
+
+int FrontierPlanner::count_from(const PlannerInput& input, int i) {
+  int gain = 0;
+  const std::int32_t d = pocket_pass_ == PocketPass::kRecord ? field_.distance(i) : 0;
+  for (const int c : unknown_in_view(input, i)) {
+    const auto cs = static_cast<std::size_t>(c);
+    if (stamp_[cs] == stamp_value_) continue;
+    stamp_[cs] = stamp_value_;
+    if (!virtual_.empty() && virtual_[cs] != 0) continue;  // lookahead: exposed on the way to the first goal
+    if (collect_virtual_) virtual_cells_.push_back(c);
+    ++gain;
+    if (pocket_pass_ == PocketPass::kRecord) {
+      // Candidates come by increasing distance: the first one to reach a cell is its nearest viewpoint,
+      // the last one its farthest.
+      if (far_step_[cs] != step_) {
+        near_[cs] = d;
+        near_cell_[cs] = i;
+        recorded_.push_back(c);
+      }
+      far_step_[cs] = step_;
+      far_[cs] = d;
+    } else if (pocket_pass_ == PocketPass::kCount && far_step_[cs] == step_ && far_[cs] <= config_.pocket_radius) {
+      ++pockets_;
+    }
+  }
   return gain;
 }
 
@@ -266,6 +313,11 @@ void FrontierPlanner::begin_pockets(const sim::KnowledgeMap& k) {
 }
 
 int FrontierPlanner::utility(const PlannerInput& input, int i) {
+  begin_view(input);  // called from outside a step: the knowledge may be new
+  return cell_utility(input, i);
+}
+
+int FrontierPlanner::cell_utility(const PlannerInput& input, int i) {
   begin_count(input.knowledge);
   return count_from(input, i);
 }
@@ -397,7 +449,7 @@ int FrontierPlanner::focus_room(const PlannerInput& input, double best_score) {
   auto started = [&](int r) {
     const auto rs = static_cast<std::size_t>(r);
     return region_doors_[rs] <= config_.room_max_doors && region_best_[rs] >= 0 &&
-           utility(input, region_best_[rs]) >= config_.room_min_gain;
+           cell_utility(input, region_best_[rs]) >= config_.room_min_gain;
   };
   // The last step's focus while it is still started (measured: without this the agent turned back and forth
   // at a door between two rooms and stalled on 2-3% of the d1 tuning maps); else the agent's own room while
@@ -504,23 +556,19 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   // Each candidate's gain per cluster, and each cluster's best gain.
   cluster_gain_.assign(static_cast<std::size_t>(clusters), 0);
   count_.assign(static_cast<std::size_t>(clusters), 0);
-  const std::uint8_t* v = k.values();
   for (const int i : field_.order()) {
     if (field_.distance(i) == 0) continue;
     if (!config_.all_cells && !is_frontier(k, i % k.width(), i / k.width())) continue;
     begin_count(k);
     touched_.clear();
-    sim::cast_rays(
-        input.rays, i % k.width(), i / k.width(), k.width(), k.height(),
-        [v](int c) { return v[c] == sim::kObstacleValue; },
-        [&](int c) {
-          const auto cs = static_cast<std::size_t>(c);
-          if (v[c] != sim::kUnknownValue || stamp_[cs] == stamp_value_) return;
-          stamp_[cs] = stamp_value_;
-          const int l = cluster_of_[cs];
-          if (l < 0) return;
-          if (count_[static_cast<std::size_t>(l)]++ == 0) touched_.push_back(l);
-        });
+    for (const int c : unknown_in_view(input, i)) {
+      const auto cs = static_cast<std::size_t>(c);
+      if (stamp_[cs] == stamp_value_) continue;
+      stamp_[cs] = stamp_value_;
+      const int l = cluster_of_[cs];
+      if (l < 0) continue;
+      if (count_[static_cast<std::size_t>(l)]++ == 0) touched_.push_back(l);
+    }
     for (const int l : touched_) {
       const int g = count_[static_cast<std::size_t>(l)];
       gains_.push_back(ClusterGain{i, l, g});
@@ -674,12 +722,13 @@ void FrontierPlanner::rank_candidates(int best, std::size_t path_top) {
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
   field_.compute(k, input.agent);
+  begin_view(input);
   pocket_pass_ = PocketPass::kOff;
   lambda_ = config_.end_lambda >= 0.0 && k.exposure() >= config_.end_exposure ? config_.end_lambda : config_.lambda;
   // The tour always commits: re-choosing its first cluster every step flipped between two clusters on
   // some tuning maps (measured: 1-3 of 20 d1 maps stalled), as FUEL re-plans at a reached viewpoint.
   const bool commit = config_.commit || (config_.mode == FrontierMode::kCostUtility && config_.tour_cluster_size > 0);
-  if (commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 && utility(input, previous_goal_) > 0) {
+  if (commit && previous_goal_ >= 0 && field_.distance(previous_goal_) > 0 && cell_utility(input, previous_goal_) > 0) {
     return field_.first_action_towards(k, Cell{previous_goal_ % k.width(), previous_goal_ / k.width()});
   }
   int best = -1;
@@ -721,7 +770,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       best = i;
       break;
     }
-    const int u = utility(input, i);
+    const int u = cell_utility(input, i);
     if (u == 0) continue;
     const double s = score(u, field_.distance(i));
     candidates_.push_back(Candidate{s, i});
@@ -870,7 +919,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     // Hysteresis: the previous goal, scored by the same rule as the winner, stays the goal unless the
     // winner beats it by switch_margin (relative).
     const int p = previous_goal_;
-    const int u = utility(input, p);
+    const int u = cell_utility(input, p);
     if (u > 0) {
       double s = 0.0;
       if (final_stage == Stage::kCells) {

@@ -95,6 +95,7 @@
 // lambda and the form are tuned on training maps (tools: `surveyor tune-frontier`), see docs/RESULTS.md.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -165,8 +166,17 @@ class FrontierPlanner final : public Planner {
     return config_.tour_weight > 0.0 && config_.mode == FrontierMode::kCostUtility &&
            config_.form == CostUtilityForm::kExp && config_.tour_cluster_size == 0;
   }
-  void begin_count(const sim::KnowledgeMap& k);      // starts a fresh "each cell once" count
-  int count_from(const PlannerInput& input, int i);  // adds the unknown cells rays from i would cross
+  void begin_count(const sim::KnowledgeMap& k);        // starts a fresh "each cell once" count
+  int count_from(const PlannerInput& input, int i);    // adds the unknown cells rays from i would cross
+  int cell_utility(const PlannerInput& input, int i);  // begin_count + count_from (utility() within a step)
+  // The unknown cells the rays from i cross, in casting order (repeats kept). Cast once and kept across
+  // steps: while the knowledge only refines (unknown cells become known, known cells stay), a cast changes
+  // only if one of its unknown cells became known (rays stop at obstacles alone, and every cell a ray
+  // crosses before its end is either known, so unchanged, or unknown, so listed), so an entry whose cells
+  // are all still unknown is what a fresh cast would give. begin_view starts a step and drops every entry
+  // when the knowledge did more than refine (a new episode, a re-synthesised map) or the sensor changed.
+  void begin_view(const PlannerInput& input);
+  [[nodiscard]] std::span<const int> unknown_in_view(const PlannerInput& input, int i);
   // The pocket-weighted utility of what count_from counted since begin_count.
   [[nodiscard]] double weighted(int gain) const { return gain + config_.pocket_bonus * pockets_; }
   double path_utility(const PlannerInput& input, int goal);
@@ -209,6 +219,14 @@ class FrontierPlanner final : public Planner {
 
   FrontierConfig config_;
   DistanceField field_;
+  std::vector<std::uint32_t> view_step_;   // per origin cell: the view_generation_ its entry was cast in
+  std::vector<std::uint32_t> view_begin_;  // ... and its cells, view_cells_[begin, end)
+  std::vector<std::uint32_t> view_end_;
+  std::vector<int> view_cells_;
+  std::uint32_t view_generation_ = 0;
+  std::vector<std::uint8_t> view_knowledge_;  // the knowledge of the last begin_view
+  int view_width_ = 0;
+  sim::SensorConfig view_sensor_{};
   std::vector<std::uint32_t> stamp_;  // per-cell mark so each utility counts a cell once
   std::uint32_t stamp_value_ = 0;
   double lambda_ = 0.0;                  // the lambda of this step (end_lambda in the end game)

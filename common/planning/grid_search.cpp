@@ -30,23 +30,31 @@ void DistanceField::compute(const sim::KnowledgeMap& knowledge, Cell from) {
 void DistanceField::compute_multi(const sim::KnowledgeMap& knowledge, const std::vector<int>& sources) {
   if (sources.empty()) throw std::logic_error("DistanceField: no source cell");
   const int w = knowledge.width();
+  const int h = knowledge.height();
   from_ = Cell{sources.front() % w, sources.front() / w};
-  dist_.assign(static_cast<std::size_t>(w * knowledge.height()), kUnreachable);
+  dist_.assign(static_cast<std::size_t>(w * h), kUnreachable);
   order_.clear();
   for (const int start : sources) {
     if (dist_[static_cast<std::size_t>(start)] == 0) continue;
     dist_[static_cast<std::size_t>(start)] = 0;
     order_.push_back(start);
   }
+  // The move rule of known_move_allowed, inlined on the raw cells: this search runs several times a step
+  // (the agent's field, the lookahead's first goals, the tour weight's stops) and is most of a step's time.
+  const std::uint8_t* v = knowledge.values();
+  auto is_free = [v](int cell) { return v[cell] == sim::kFreeValue; };
   for (std::size_t head = 0; head < order_.size(); ++head) {
     const int i = order_[head];
-    const Cell c{i % w, i / w};
+    const int x = i % w, y = i / w;
     const std::int32_t d = dist_[static_cast<std::size_t>(i)] + 1;
     for (int a = 0; a < kNumMoves; ++a) {
-      if (!known_move_allowed(knowledge, c, a)) continue;
-      const Cell n = move_target(c, a);
-      const int ni = n.y * w + n.x;
-      if (dist_[static_cast<std::size_t>(ni)] != kUnreachable) continue;
+      const int dx = kMoveDx[static_cast<std::size_t>(a)], dy = kMoveDy[static_cast<std::size_t>(a)];
+      const int nx = x + dx, ny = y + dy;
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      const int ni = ny * w + nx;
+      // Reached already: skip the map look-ups (the order of the pushes is that of checking them first).
+      if (dist_[static_cast<std::size_t>(ni)] != kUnreachable || !is_free(ni)) continue;
+      if (dx != 0 && dy != 0 && !(is_free(y * w + nx) && is_free(ny * w + x))) continue;
       dist_[static_cast<std::size_t>(ni)] = d;
       order_.push_back(ni);
     }
