@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/maps/generate.hpp"
 #include "common/sim/mapping_env.hpp"
 #include "tests/support/test_maps.hpp"
 
@@ -524,6 +526,62 @@ TEST(FrontierPlanner, UtilityCountsUnknownCellsOnceTreatingUnknownAsOpen) {
   const PlannerInput in{env.knowledge(), env.agent(), env.rays()};
   EXPECT_EQ(planner.utility(in, map.index(3, 1)), 2);  // right ray from (3,1): (4,1) and (5,1)
   EXPECT_EQ(planner.utility(in, map.index(2, 1)), 1);  // range 2: reaches (4,1) only
+}
+
+// The view cache keeps each cell's cast across steps and re-casts it only when one of its cells became known:
+// along an episode, a planner that has planned every step counts what a fresh one counts from every known free
+// cell; and when the knowledge does more than refine (here a known free cell turns obstacle, as a
+// re-synthesised frontier+pred map can), it drops the cache instead of counting past the new obstacle.
+TEST(FrontierPlanner, TheViewCacheCountsAsAFreshCastAtEveryState) {
+  const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps.front();
+  sim::EnvConfig c;
+  c.target_exposure = 0.98;
+  sim::MappingEnv env(c);
+  env.reset(map);
+  FrontierPlanner planner(FrontierConfig{});
+  auto expect_fresh_counts = [&](const sim::KnowledgeMap& k, const std::string& where) {
+    const PlannerInput in{k, env.agent(), env.rays()};
+    FrontierPlanner fresh(FrontierConfig{});
+    int compared = 0;
+    for (int i = 0; i < k.width() * k.height(); ++i) {
+      if (k.values()[i] != sim::kFreeValue) continue;
+      ASSERT_EQ(planner.utility(in, i), fresh.utility(in, i)) << where << ", cell " << i;
+      ++compared;
+    }
+    EXPECT_GT(compared, 0) << where;
+  };
+  // The knowledge of `seen` with one known free cell on the frontier turned obstacle: rays from behind it
+  // that crossed it into unknown space now stop there.
+  auto with_a_new_obstacle = [&](const sim::KnowledgeMap& seen) {
+    const int w = seen.width();
+    int turned = -1;
+    for (int i = 0; i < w * seen.height() && turned < 0; ++i) {
+      const int x = i % w, y = i / w;
+      if (seen.values()[i] != sim::kFreeValue || (Cell{x, y} == env.agent()) || x < 1 || y < 1 || x + 1 >= w ||
+          y + 1 >= seen.height())
+        continue;
+      if (seen.at(x + 1, y) == sim::kUnknownValue && seen.at(x - 1, y) == sim::kFreeValue) turned = i;
+    }
+    EXPECT_GE(turned, 0);
+    sim::KnowledgeMap changed(map);
+    for (int i = 0; i < w * seen.height(); ++i) {
+      if (seen.values()[i] == sim::kUnknownValue || changed.values()[i] != sim::kUnknownValue) continue;
+      changed.reveal(i, i == turned || seen.values()[i] == sim::kObstacleValue);
+    }
+    return changed;
+  };
+  int steps = 0;
+  while (!env.done()) {
+    const std::optional<int> a = planner.act(PlannerInput{env.knowledge(), env.agent(), env.rays()});
+    ASSERT_TRUE(a.has_value());
+    env.step(*a);
+    if (++steps % 25 == 0) expect_fresh_counts(env.knowledge(), "step " + std::to_string(steps));
+    if (steps == 60) {
+      (void)planner.act(PlannerInput{env.knowledge(), env.agent(), env.rays()});  // cache this state
+      expect_fresh_counts(with_a_new_obstacle(env.knowledge()), "step 60, a known free cell turned obstacle");
+    }
+  }
+  ASSERT_GT(steps, 100);
 }
 
 TEST(FrontierPlanner, CostUtilityBeatsNearestOnRoomMaps) {
