@@ -587,14 +587,12 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   const int n = static_cast<int>(tour_nodes_.size());
   if (n == 0) return -1;
   if (n == 1) return tour_nodes_[0];
-  if (cluster_field_.size() < static_cast<std::size_t>(n)) cluster_field_.resize(static_cast<std::size_t>(n));
   // The agent-to-cluster edge is the path length to the cluster's cost-utility best cell (its
   // viewpoint), the cell the agent would head for: a step towards it shortens that edge by exactly one and
   // every other by at most one, so the tour keeps its first cluster from one step to the next. The
   // cluster that holds the previous goal gets kTourHysteresis steps off, so near-ties do not flip.
   constexpr std::int32_t kTourHysteresis = 2;
   start_edge_.assign(static_cast<std::size_t>(n), std::numeric_limits<std::int32_t>::max());
-  edge_.assign(static_cast<std::size_t>(n * n), std::numeric_limits<std::int32_t>::max());
   std::vector<double> best(static_cast<std::size_t>(clusters), -1.0);
   std::vector<std::int32_t> viewpoint_distance(static_cast<std::size_t>(clusters), 0);
   std::vector<bool> holds_previous(static_cast<std::size_t>(clusters), false);
@@ -608,22 +606,11 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
     if (g.cell == previous_goal_) holds_previous[c] = true;
   }
   for (int a = 0; a < n; ++a) {
-    const std::vector<int>& cells = clusters_[static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(a)])];
-    cluster_field_[static_cast<std::size_t>(a)].compute_multi(k, cells);
     const auto c = static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(a)]);
     start_edge_[static_cast<std::size_t>(a)] =
         std::max<std::int32_t>(0, viewpoint_distance[c] - (holds_previous[c] ? kTourHysteresis : 0));
   }
-  for (int a = 0; a < n; ++a) {
-    const DistanceField& fa = cluster_field_[static_cast<std::size_t>(a)];
-    for (int b = 0; b < n; ++b) {
-      std::int32_t& e = edge_[static_cast<std::size_t>(a * n + b)];
-      for (const int f : clusters_[static_cast<std::size_t>(tour_nodes_[static_cast<std::size_t>(b)])]) {
-        const std::int32_t d = fa.distance(f);
-        if (d >= 0) e = std::min(e, d);
-      }
-    }
-  }
+  cluster_fields_and_edges(k, tour_nodes_);
   order_tour(n);
   return tour_nodes_[0];
 }
@@ -645,24 +632,23 @@ void FrontierPlanner::begin_tour_to_go(const sim::KnowledgeMap& k) {
     tour_stops_.push_back(c);
     stop_cells_.push_back(cells[static_cast<std::size_t>(c)]);
   }
-  const int n = static_cast<int>(tour_stops_.size());
-  if (cluster_field_.size() < static_cast<std::size_t>(n)) cluster_field_.resize(static_cast<std::size_t>(n));
-  for (int a = 0; a < n; ++a)
-    cluster_field_[static_cast<std::size_t>(a)].compute_multi(
-        k, clusters_[static_cast<std::size_t>(tour_stops_[static_cast<std::size_t>(a)])]);
-  // Edges: the steps between the nearest frontier cells of two stops (unreachable pairs cannot occur: every
-  // cluster is made of reachable cells).
-  edge_.assign(static_cast<std::size_t>(n * n), 0);
-  for (int a = 0; a < n; ++a) {
-    const DistanceField& fa = cluster_field_[static_cast<std::size_t>(a)];
-    for (int b = 0; b < n; ++b) {
-      if (a == b) continue;
-      std::int32_t e = std::numeric_limits<std::int32_t>::max();
-      for (const int f : clusters_[static_cast<std::size_t>(tour_stops_[static_cast<std::size_t>(b)])]) {
+  // (Unreachable stop pairs cannot occur: every cluster is made of reachable cells.)
+  cluster_fields_and_edges(k, tour_stops_);
+}
+
+void FrontierPlanner::cluster_fields_and_edges(const sim::KnowledgeMap& k, const std::vector<int>& nodes) {
+  const auto n = nodes.size();
+  if (cluster_field_.size() < n) cluster_field_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) cluster_field_[a].compute_multi(k, clusters_[static_cast<std::size_t>(nodes[a])]);
+  edge_.assign(n * n, std::numeric_limits<std::int32_t>::max());
+  for (std::size_t a = 0; a < n; ++a) {
+    const DistanceField& fa = cluster_field_[a];
+    for (std::size_t b = 0; b < n; ++b) {
+      std::int32_t& e = edge_[a * n + b];  // a node to itself: 0, its own cells are the sources
+      for (const int f : clusters_[static_cast<std::size_t>(nodes[b])]) {
         const std::int32_t d = fa.distance(f);
         if (d >= 0) e = std::min(e, d);
       }
-      edge_[static_cast<std::size_t>(a * n + b)] = e;
     }
   }
 }
@@ -737,7 +723,8 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   enum class Stage { kCells, kPathGain, kLookahead };
   Stage final_stage = Stage::kCells;
   std::size_t final_pool = 0;
-  std::size_t path_top = 0;  // candidates_[0..path_top) hold path-gain scores (the ranking's second group)
+  std::size_t path_top = 0;      // candidates_[0..path_top) hold path-gain scores (the ranking's second group)
+  std::int64_t tour_least = -1;  // tour weight: the least tour cost of this step's path-gain goals (-1: unpriced)
   lookahead_scores_.clear();
   double best_score = -std::numeric_limits<double>::infinity();
   const int first_cluster =
@@ -853,9 +840,9 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
       if (priced) tour_costs_.push_back(field_.distance(i) + tour_to_go(i));
     }
     if (priced) {
-      const std::int64_t least = *std::min_element(tour_costs_.begin(), tour_costs_.end());
+      tour_least = *std::min_element(tour_costs_.begin(), tour_costs_.end());
       for (std::size_t c = 0; c < k_top; ++c) {
-        candidates_[c].factor = std::exp(-config_.tour_weight * static_cast<double>(tour_costs_[c] - least));
+        candidates_[c].factor = std::exp(-config_.tour_weight * static_cast<double>(tour_costs_[c] - tour_least));
         candidates_[c].score *= candidates_[c].factor;
       }
     }
@@ -926,8 +913,14 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
         s = score(weighted(u), field_.distance(p));
       } else {
         s = path_score(input, p);
+        // Priced as the winner was: path_score left the path's cells in virtual_cells_ for the tour.
+        const double factor =
+            tour_least < 0
+                ? 1.0
+                : std::exp(-config_.tour_weight * static_cast<double>(field_.distance(p) + tour_to_go(p) - tour_least));
+        s *= factor;
         if (final_stage == Stage::kLookahead) {
-          s += config_.lookahead_weight * second_goal_score(input, p, final_pool);
+          s += factor * config_.lookahead_weight * second_goal_score(input, p, final_pool);
         }
       }
       if (best_score - s <= config_.switch_margin * std::abs(s)) best = p;

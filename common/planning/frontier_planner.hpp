@@ -201,6 +201,10 @@ class FrontierPlanner final : public Planner {
   int tour_first_cluster(const PlannerInput& input);
   void build_clusters(const sim::KnowledgeMap& k, int max_cells);
   void order_tour(int n);
+  // cluster_field_[a]: the distances from the cells of cluster nodes[a]; edge_[a * n + b]: the steps from
+  // cluster nodes[a] to the nearest cell of cluster nodes[b] (int32 max: unreachable). The tour and the tour
+  // weight's stops share it.
+  void cluster_fields_and_edges(const sim::KnowledgeMap& k, const std::vector<int>& nodes);
   // Tour weight: clusters, stops and their distance fields for this step (tour_stops_ empty: none).
   void begin_tour_to_go(const sim::KnowledgeMap& k);
   // Tour weight: steps from `goal` over the stops the cells in virtual_cells_ (the path to goal) leave.
