@@ -250,7 +250,7 @@ double FrontierPlanner::second_goal_score(const PlannerInput& input, int goal, s
   collect_virtual_ = false;
   virtual_.assign(cells, 0);
   for (const int c : virtual_cells_) virtual_[static_cast<std::size_t>(c)] = 1;
-  second_field_.compute(k, Cell{goal % k.width(), goal / k.width()});
+  second_field_.compute(moves_, Cell{goal % k.width(), goal / k.width()});
   const std::int32_t to_goal = field_.distance(goal);
   double best = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -610,7 +610,7 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
     start_edge_[static_cast<std::size_t>(a)] =
         std::max<std::int32_t>(0, viewpoint_distance[c] - (holds_previous[c] ? kTourHysteresis : 0));
   }
-  cluster_fields_and_edges(k, tour_nodes_);
+  cluster_fields_and_edges(tour_nodes_);
   order_tour(n);
   return tour_nodes_[0];
 }
@@ -633,13 +633,14 @@ void FrontierPlanner::begin_tour_to_go(const sim::KnowledgeMap& k) {
     stop_cells_.push_back(cells[static_cast<std::size_t>(c)]);
   }
   // (Unreachable stop pairs cannot occur: every cluster is made of reachable cells.)
-  cluster_fields_and_edges(k, tour_stops_);
+  cluster_fields_and_edges(tour_stops_);
 }
 
-void FrontierPlanner::cluster_fields_and_edges(const sim::KnowledgeMap& k, const std::vector<int>& nodes) {
+void FrontierPlanner::cluster_fields_and_edges(const std::vector<int>& nodes) {
   const auto n = nodes.size();
   if (cluster_field_.size() < n) cluster_field_.resize(n);
-  for (std::size_t a = 0; a < n; ++a) cluster_field_[a].compute_multi(k, clusters_[static_cast<std::size_t>(nodes[a])]);
+  for (std::size_t a = 0; a < n; ++a)
+    cluster_field_[a].compute_multi(moves_, clusters_[static_cast<std::size_t>(nodes[a])]);
   edge_.assign(n * n, std::numeric_limits<std::int32_t>::max());
   for (std::size_t a = 0; a < n; ++a) {
     const DistanceField& fa = cluster_field_[a];
@@ -707,7 +708,8 @@ void FrontierPlanner::rank_candidates(int best, std::size_t path_top) {
 
 std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
   const sim::KnowledgeMap& k = input.knowledge;
-  field_.compute(k, input.agent);
+  moves_.compute(k);  // every search of this step runs on it
+  field_.compute(moves_, input.agent);
   begin_view(input);
   pocket_pass_ = PocketPass::kOff;
   lambda_ = config_.end_lambda >= 0.0 && k.exposure() >= config_.end_exposure ? config_.end_lambda : config_.lambda;
@@ -773,7 +775,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     if (!pocket_cells_.empty()) {
       viewpoints_.clear();
       for (const int c : pocket_cells_) viewpoints_.push_back(near_cell_[static_cast<std::size_t>(c)]);
-      pocket_field_.compute_multi(k, viewpoints_);
+      pocket_field_.compute_multi(moves_, viewpoints_);
     }
   }
   pocket_pass_ = PocketPass::kOff;

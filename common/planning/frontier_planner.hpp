@@ -204,7 +204,7 @@ class FrontierPlanner final : public Planner {
   // cluster_field_[a]: the distances from the cells of cluster nodes[a]; edge_[a * n + b]: the steps from
   // cluster nodes[a] to the nearest cell of cluster nodes[b] (int32 max: unreachable). The tour and the tour
   // weight's stops share it.
-  void cluster_fields_and_edges(const sim::KnowledgeMap& k, const std::vector<int>& nodes);
+  void cluster_fields_and_edges(const std::vector<int>& nodes);  // on moves_
   // Tour weight: clusters, stops and their distance fields for this step (tour_stops_ empty: none).
   void begin_tour_to_go(const sim::KnowledgeMap& k);
   // Tour weight: steps from `goal` over the stops the cells in virtual_cells_ (the path to goal) leave.
@@ -222,6 +222,7 @@ class FrontierPlanner final : public Planner {
   };
 
   FrontierConfig config_;
+  MoveMask moves_;  // the moves of this step's knowledge (act())
   DistanceField field_;
   std::vector<std::uint32_t> view_step_;   // per origin cell: the view_generation_ its entry was cast in
   std::vector<std::uint32_t> view_begin_;  // ... and its cells, view_cells_[begin, end)

@@ -1,5 +1,6 @@
 #include "common/planning/grid_search.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include "common/grid/moves.hpp"
@@ -21,40 +22,60 @@ bool known_move_allowed(const sim::KnowledgeMap& k, Cell from, int action) {
 
 }  // namespace
 
+void MoveMask::compute(const sim::KnowledgeMap& knowledge) {
+  width_ = knowledge.width();
+  height_ = knowledge.height();
+  mask_.assign(static_cast<std::size_t>(width_ * height_), 0);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      std::uint8_t m = 0;
+      for (int a = 0; a < kNumMoves; ++a) {
+        if (known_move_allowed(knowledge, Cell{x, y}, a)) m = static_cast<std::uint8_t>(m | (1U << a));
+      }
+      mask_[static_cast<std::size_t>(y * width_ + x)] = m;
+    }
+  }
+}
+
 void DistanceField::compute(const sim::KnowledgeMap& knowledge, Cell from) {
-  single_.assign(1, from.y * knowledge.width() + from.x);
-  compute_multi(knowledge, single_);
-  from_ = from;
+  own_moves_.compute(knowledge);
+  compute(own_moves_, from);
 }
 
 void DistanceField::compute_multi(const sim::KnowledgeMap& knowledge, const std::vector<int>& sources) {
+  own_moves_.compute(knowledge);
+  compute_multi(own_moves_, sources);
+}
+
+void DistanceField::compute(const MoveMask& moves, Cell from) {
+  single_.assign(1, from.y * moves.width() + from.x);
+  compute_multi(moves, single_);
+  from_ = from;
+}
+
+void DistanceField::compute_multi(const MoveMask& moves, const std::vector<int>& sources) {
   if (sources.empty()) throw std::logic_error("DistanceField: no source cell");
-  const int w = knowledge.width();
-  const int h = knowledge.height();
+  const int w = moves.width();
   from_ = Cell{sources.front() % w, sources.front() / w};
-  dist_.assign(static_cast<std::size_t>(w * h), kUnreachable);
+  dist_.assign(static_cast<std::size_t>(w * moves.height()), kUnreachable);
   order_.clear();
   for (const int start : sources) {
     if (dist_[static_cast<std::size_t>(start)] == 0) continue;
     dist_[static_cast<std::size_t>(start)] = 0;
     order_.push_back(start);
   }
-  // The move rule of known_move_allowed, inlined on the raw cells: this search runs several times a step
-  // (the agent's field, the lookahead's first goals, the tour weight's stops) and is most of a step's time.
-  const std::uint8_t* v = knowledge.values();
-  auto is_free = [v](int cell) { return v[cell] == sim::kFreeValue; };
+  std::array<int, kNumMoves> offset{};
+  for (int a = 0; a < kNumMoves; ++a)
+    offset[static_cast<std::size_t>(a)] =
+        kMoveDy[static_cast<std::size_t>(a)] * w + kMoveDx[static_cast<std::size_t>(a)];
   for (std::size_t head = 0; head < order_.size(); ++head) {
     const int i = order_[head];
-    const int x = i % w, y = i / w;
+    const std::uint8_t m = moves.moves(i);
     const std::int32_t d = dist_[static_cast<std::size_t>(i)] + 1;
     for (int a = 0; a < kNumMoves; ++a) {
-      const int dx = kMoveDx[static_cast<std::size_t>(a)], dy = kMoveDy[static_cast<std::size_t>(a)];
-      const int nx = x + dx, ny = y + dy;
-      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-      const int ni = ny * w + nx;
-      // Reached already: skip the map look-ups (the order of the pushes is that of checking them first).
-      if (dist_[static_cast<std::size_t>(ni)] != kUnreachable || !is_free(ni)) continue;
-      if (dx != 0 && dy != 0 && !(is_free(y * w + nx) && is_free(ny * w + x))) continue;
+      if ((m & (1U << a)) == 0) continue;
+      const int ni = i + offset[static_cast<std::size_t>(a)];
+      if (dist_[static_cast<std::size_t>(ni)] != kUnreachable) continue;
       dist_[static_cast<std::size_t>(ni)] = d;
       order_.push_back(ni);
     }

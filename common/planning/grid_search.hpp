@@ -11,6 +11,22 @@
 
 namespace surveyor::planning {
 
+// The moves the move rule allows out of every cell of a knowledge map (bit a: action a). A search reads one
+// byte per cell instead of testing up to three cells per move; computed once, it serves every search on the
+// same knowledge (the frontier planner runs several a step).
+class MoveMask {
+ public:
+  void compute(const sim::KnowledgeMap& knowledge);
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] std::uint8_t moves(int i) const { return mask_[static_cast<std::size_t>(i)]; }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint8_t> mask_;
+};
+
 class DistanceField {
  public:
   static constexpr std::int32_t kUnreachable = -1;
@@ -20,6 +36,9 @@ class DistanceField {
   // Distances to the nearest of several source cells (indices of known free cells, at least one). The
   // path functions below need a single-source field.
   void compute_multi(const sim::KnowledgeMap& knowledge, const std::vector<int>& sources);
+  // The same on the moves of a knowledge map computed beforehand (`moves` must be of the current knowledge).
+  void compute(const MoveMask& moves, Cell from);
+  void compute_multi(const MoveMask& moves, const std::vector<int>& sources);
 
   [[nodiscard]] std::int32_t distance(int i) const { return dist_[static_cast<std::size_t>(i)]; }
   // Cells in order of increasing distance (BFS order), `from` first.
@@ -35,6 +54,7 @@ class DistanceField {
   void walk_back(const sim::KnowledgeMap& knowledge, Cell goal, OnStep&& on_step) const;
 
   Cell from_;
+  MoveMask own_moves_;       // the knowledge overloads' mask
   std::vector<int> single_;  // compute()'s one source
   std::vector<std::int32_t> dist_;
   std::vector<int> order_;
