@@ -65,6 +65,15 @@ std::int64_t open_tour(int n, Cost cost, std::vector<int>& p) {
   return length;
 }
 
+// Starts a new generation of per-cell marks that are compared with the generation instead of being cleared;
+// on wrap-around the marks are cleared so old ones cannot alias.
+void next_generation(std::vector<std::uint32_t>& marks, std::uint32_t& generation) {
+  if (++generation == 0) {
+    std::fill(marks.begin(), marks.end(), 0);
+    generation = 1;
+  }
+}
+
 // The view cache's cells are dropped and cast afresh once it holds this many (entries re-cast as their cells
 // become known leave their old cells behind).
 constexpr std::size_t kMaxViewCells = std::size_t{1} << 20;
@@ -158,10 +167,7 @@ void FrontierPlanner::begin_count(const sim::KnowledgeMap& k) {
     stamp_.assign(cells, 0);
     stamp_value_ = 0;
   }
-  if (++stamp_value_ == 0) {  // wrapped: clear so old marks cannot alias
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    stamp_value_ = 1;
-  }
+  next_generation(stamp_, stamp_value_);
   pockets_ = 0;
 }
 
@@ -186,10 +192,7 @@ void FrontierPlanner::begin_view(const PlannerInput& input) {
     view_end_.assign(cells, 0);
     view_generation_ = 0;
   }
-  if (++view_generation_ == 0) {  // wrapped: clear so old entries cannot alias
-    std::fill(view_step_.begin(), view_step_.end(), 0);
-    view_generation_ = 1;
-  }
+  next_generation(view_step_, view_generation_);
   view_cells_.clear();
 }
 
@@ -304,10 +307,7 @@ void FrontierPlanner::begin_pockets(const sim::KnowledgeMap& k) {
     near_cell_.assign(cells, 0);
     step_ = 0;
   }
-  if (++step_ == 0) {  // wrapped: clear so old marks cannot alias
-    std::fill(far_step_.begin(), far_step_.end(), 0);
-    step_ = 1;
-  }
+  next_generation(far_step_, step_);
   recorded_.clear();
   pocket_pass_ = PocketPass::kRecord;
 }
