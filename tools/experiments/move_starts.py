@@ -5,15 +5,36 @@
 #
 #   python3 tools/experiments/move_starts.py IN.mapset OUT.mapset SEED
 import struct, zlib, random, sys
+def fail(message):
+    sys.exit(f"move_starts.py: {message}")
+
+if len(sys.argv) != 4 or not sys.argv[3].isdigit():
+    fail("usage: move_starts.py IN.mapset OUT.mapset SEED (SEED a non-negative integer)")
 src, dst, seed = sys.argv[1], sys.argv[2], int(sys.argv[3])
-data = open(src, 'rb').read()
+try:
+    data = open(src, 'rb').read()
+except OSError as e:
+    fail(f"{src}: {e.strerror}")
+if len(data) < 32 or data[:8] != b'SVYMAPS\0':
+    fail(f"{src}: not a map-set file (no SVYMAPS header)")
 magic, ver, crc, plen, clen = struct.unpack('<8sIIQQ', data[:32])
-p = zlib.decompress(data[32:])
-assert zlib.crc32(p) == crc
+if ver != 1:
+    fail(f"{src}: map-set version {ver}, this script reads 1")
+try:
+    p = zlib.decompress(data[32:])
+except zlib.error as e:
+    fail(f"{src}: corrupt zlib stream ({e})")
+if zlib.crc32(p) != crc or len(p) != plen:
+    fail(f"{src}: payload CRC or length mismatch (truncated or corrupt)")
 o = 0
 def rd(fmt):
     global o
-    v = struct.unpack_from('<' + fmt, p, o); o += struct.calcsize('<' + fmt); return v
+    try:
+        v = struct.unpack_from('<' + fmt, p, o)
+    except struct.error:
+        fail(f"{src}: data ends early at byte {o} of the payload")
+    o += struct.calcsize('<' + fmt)
+    return v
 out = bytearray()
 (n,) = rd('H'); kind = p[o:o+n]; o += n
 (s,) = rd('Q'); (n,) = rd('I'); source = p[o:o+n]; o += n
@@ -41,6 +62,10 @@ for m in range(count):
     far = [c for c in seen if max(abs(c % w - sx), abs(c // w - sy)) >= 15] or list(seen)
     c = rng.choice(sorted(far))
     out += struct.pack('<H', len(name)) + name + struct.pack('<HHHH', w, h, c % w, c // w) + obst + bld
-assert o == len(p)
+if o != len(p):
+    fail(f"{src}: {len(p) - o} bytes after the last map")
 pay = bytes(out); comp = zlib.compress(pay, 6)
-open(dst, 'wb').write(struct.pack('<8sIIQQ', magic, ver, zlib.crc32(pay), len(pay), len(comp)) + comp)
+try:
+    open(dst, 'wb').write(struct.pack('<8sIIQQ', magic, ver, zlib.crc32(pay), len(pay), len(comp)) + comp)
+except OSError as e:
+    fail(f"{dst}: {e.strerror}")
