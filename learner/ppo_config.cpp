@@ -194,13 +194,12 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.seed = seed;
   v.random_start = c.random_start;
   v.threads = c.env_threads;
+  const planning::FrontierConfig planner = hint_planner_config(c);
   v.goal_actions.max_moves = c.goal_max_moves;
-  v.goal_actions.ranking = hint_planner_config(c);
+  v.goal_actions.ranking = planner;
   v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
   if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
-    v.hint_planner = [planner = hint_planner_config(c)] {
-      return std::make_unique<planning::FrontierPlanner>(planner);
-    };
+    v.hint_planner = [planner] { return std::make_unique<planning::FrontierPlanner>(planner); };
   }
   if (!c.predictor.empty()) {
     v.prediction = [path = c.predictor, delta_free = c.predictor_delta_free,
@@ -218,9 +217,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
     v.endgame.fraction = c.endgame_fraction;
     v.endgame.min_exposure = c.endgame_min_exposure;
     v.endgame.max_exposure = c.endgame_max_exposure;
-    v.endgame.teacher = [env = v.env, planner = hint_planner_config(c)](const Map& map) {
-      return frontier_moves(map, env, planner);
-    };
+    v.endgame.teacher = [env = v.env, planner](const Map& map) { return frontier_moves(map, env, planner); };
   }
   return v;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Runs the real `surveyor` binary from tests: exit code and combined output, for end-to-end and
-// bad-input tests of the CLI.
+// Runs the real `surveyor` binary (or another command line) from tests: exit code and combined output, for
+// end-to-end and bad-input tests of the CLI and the experiment scripts.
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -19,16 +19,20 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs `surveyor <args>` with output captured in a file inside `dir`.
-inline CliResult run_surveyor(const TempDir& dir, const std::string& args) {
-  const std::string exe = std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor";
+// Runs the shell command line `command` with output captured in a file inside `dir`.
+inline CliResult run_command(const TempDir& dir, const std::string& command) {
   const auto log = dir.file("cli.log");
-  const std::string cmd = "'" + exe + "' " + args + " > '" + log.string() + "' 2>&1";
+  const std::string cmd = command + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.output = std::filesystem::exists(log) ? read_file(log) : "";
   return r;
+}
+
+// Runs `surveyor <args>` with output captured in a file inside `dir`.
+inline CliResult run_surveyor(const TempDir& dir, const std::string& args) {
+  return run_command(dir, "'" + std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor' " + args);
 }
 
 // Expects exit code 1 and the output to contain `needle` (usually the file or the option at fault).
