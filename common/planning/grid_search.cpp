@@ -23,16 +23,35 @@ bool known_move_allowed(const sim::KnowledgeMap& k, Cell from, int action) {
 }  // namespace
 
 void MoveMask::compute(const sim::KnowledgeMap& knowledge) {
+  // known_move_allowed for every cell and action at once, on a copy of the map's "known free" bits with a
+  // one-cell border of non-free, so the bounds checks vanish and the row loop has no branches (vectorised).
   width_ = knowledge.width();
   height_ = knowledge.height();
-  mask_.assign(static_cast<std::size_t>(width_ * height_), 0);
+  const int pw = width_ + 2;
+  free_.assign(static_cast<std::size_t>(pw * (height_ + 2)), 0);
+  const std::uint8_t* v = knowledge.values();
   for (int y = 0; y < height_; ++y) {
+    std::uint8_t* row = free_.data() + static_cast<std::ptrdiff_t>((y + 1) * pw + 1);
+    const std::uint8_t* src = v + static_cast<std::ptrdiff_t>(y * width_);
+    for (int x = 0; x < width_; ++x) row[x] = src[x] == sim::kFreeValue ? 1 : 0;
+  }
+  mask_.resize(static_cast<std::size_t>(width_ * height_));
+  static_assert(kMoveDx == std::array<int, kNumMoves>{0, 1, 1, 1, 0, -1, -1, -1} &&
+                    kMoveDy == std::array<int, kNumMoves>{-1, -1, 0, 1, 1, 1, 0, -1},
+                "the bit order below is the action order N, NE, E, SE, S, SW, W, NW");
+  for (int y = 0; y < height_; ++y) {
+    const std::uint8_t* c = free_.data() + static_cast<std::ptrdiff_t>((y + 1) * pw + 1);
+    const std::uint8_t* up = c - pw;
+    const std::uint8_t* down = c + pw;
+    std::uint8_t* out = mask_.data() + static_cast<std::ptrdiff_t>(y * width_);
     for (int x = 0; x < width_; ++x) {
-      std::uint8_t m = 0;
-      for (int a = 0; a < kNumMoves; ++a) {
-        if (known_move_allowed(knowledge, Cell{x, y}, a)) m = static_cast<std::uint8_t>(m | (1U << a));
-      }
-      mask_[static_cast<std::size_t>(y * width_ + x)] = m;
+      const unsigned n = up[x];
+      const unsigned e = c[x + 1];
+      const unsigned s = down[x];
+      const unsigned w = c[x - 1];
+      // A diagonal needs its target and both orthogonal cells free.
+      out[x] = static_cast<std::uint8_t>(n | (up[x + 1] & n & e) << 1U | e << 2U | (down[x + 1] & e & s) << 3U |
+                                         s << 4U | (down[x - 1] & s & w) << 5U | w << 6U | (up[x - 1] & w & n) << 7U);
     }
   }
 }

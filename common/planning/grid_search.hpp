@@ -25,6 +25,7 @@ class MoveMask {
   int width_ = 0;
   int height_ = 0;
   std::vector<std::uint8_t> mask_;
+  std::vector<std::uint8_t> free_;  // compute()'s scratch: known free cells, bordered
 };
 
 class DistanceField {

@@ -1,1 +1,1 @@
-surveyor_add_test(test_planning SOURCES frontier_planner_test.cpp LIBS surveyor_planning surveyor_maps)
+surveyor_add_test(test_planning SOURCES frontier_planner_test.cpp grid_search_test.cpp LIBS surveyor_planning surveyor_maps)
