@@ -201,8 +201,17 @@ std::span<const int> FrontierPlanner::unknown_in_view(const PlannerInput& input,
   const sim::KnowledgeMap& k = input.knowledge;
   const std::uint8_t* v = k.values();
   if (view_step_[ci] == view_generation_) {
-    const std::span<const int> cached{view_cells_.data() + view_begin_[ci], view_end_[ci] - view_begin_[ci]};
-    if (std::all_of(cached.begin(), cached.end(), [v](int c) { return v[c] == sim::kUnknownValue; })) return cached;
+    int* const begin = view_cells_.data() + view_begin_[ci];
+    int* const end = view_cells_.data() + view_end_[ci];
+    const int* const first_known = std::find_if(begin, end, [v](int c) { return v[c] != sim::kUnknownValue; });
+    if (first_known == end) return {begin, end};
+    // Cells that became free do not stop a ray, so a fresh cast would list the same cells less the known ones;
+    // only a cell that became an obstacle cuts its rays short and needs the cast again.
+    if (std::none_of(first_known, static_cast<const int*>(end), [v](int c) { return v[c] == sim::kObstacleValue; })) {
+      int* const kept_end = std::remove_if(begin, end, [v](int c) { return v[c] != sim::kUnknownValue; });
+      view_end_[ci] = static_cast<std::uint32_t>(kept_end - view_cells_.data());
+      return {begin, kept_end};
+    }
   }
   view_step_[ci] = view_generation_;
   view_begin_[ci] = static_cast<std::uint32_t>(view_cells_.size());

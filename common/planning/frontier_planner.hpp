@@ -173,7 +173,9 @@ class FrontierPlanner final : public Planner {
   // steps: while the knowledge only refines (unknown cells become known, known cells stay), a cast changes
   // only if one of its unknown cells became known (rays stop at obstacles alone, and every cell a ray
   // crosses before its end is either known, so unchanged, or unknown, so listed), so an entry whose cells
-  // are all still unknown is what a fresh cast would give. begin_view starts a step and drops every entry
+  // are all still unknown is what a fresh cast would give; if the cells that became known all became free
+  // (a free cell does not stop a ray), the fresh cast is the entry less those cells, and only a new obstacle
+  // among them needs the cast again. begin_view starts a step and drops every entry
   // when the knowledge did more than refine (a new episode, a re-synthesised map) or the sensor changed.
   void begin_view(const PlannerInput& input);
   [[nodiscard]] std::span<const int> unknown_in_view(const PlannerInput& input, int i);
