@@ -179,9 +179,12 @@ void FrontierPlanner::begin_view(const PlannerInput& input) {
   bool refines = view_knowledge_.size() == cells && view_width_ == k.width() &&
                  view_sensor_.num_rays == sensor.num_rays && view_sensor_.range == sensor.range &&
                  view_cells_.size() < kMaxViewCells;
+  bool same = refines;
   for (std::size_t c = 0; refines && c < cells; ++c) {
     refines = view_knowledge_[c] == sim::kUnknownValue || view_knowledge_[c] == v[c];
+    same = same && view_knowledge_[c] == v[c];
   }
+  if (!(same && refines)) ++knowledge_version_;
   view_knowledge_.assign(v, v + cells);
   view_width_ = k.width();
   view_sensor_ = sensor;
@@ -624,7 +627,12 @@ int FrontierPlanner::tour_first_cluster(const PlannerInput& input) {
   return tour_nodes_[0];
 }
 
-void FrontierPlanner::begin_tour_to_go(const sim::KnowledgeMap& k) {
+void FrontierPlanner::begin_tour_to_go(const sim::KnowledgeMap& k, Cell agent) {
+  if (stops_version_ == knowledge_version_ && stops_agent_ >= 0 &&
+      field_.distance(stops_agent_) != DistanceField::kUnreachable)
+    return;
+  stops_version_ = knowledge_version_;
+  stops_agent_ = agent.y * k.width() + agent.x;
   build_clusters(k, config_.tour_weight_cluster_size);
   const int clusters = static_cast<int>(clusters_.size());
   std::vector<int>& cells = count_;  // per cluster: its unknown cells
@@ -842,7 +850,7 @@ std::optional<int> FrontierPlanner::act(const PlannerInput& input) {
     best_score = -std::numeric_limits<double>::infinity();
     path_gains_.assign(k_top, 0.0);
     const bool priced = prices_tour();
-    if (priced) begin_tour_to_go(k);
+    if (priced) begin_tour_to_go(k, input.agent);
     tour_costs_.clear();
     for (std::size_t c = 0; c < k_top; ++c) {
       const int i = candidates_[c].cell;

@@ -207,8 +207,9 @@ class FrontierPlanner final : public Planner {
   // cluster nodes[a] to the nearest cell of cluster nodes[b] (int32 max: unreachable). The tour and the tour
   // weight's stops share it.
   void cluster_fields_and_edges(const std::vector<int>& nodes);  // on moves_
-  // Tour weight: clusters, stops and their distance fields for this step (tour_stops_ empty: none).
-  void begin_tour_to_go(const sim::KnowledgeMap& k);
+  // Tour weight: clusters, stops and their distance fields for this step (tour_stops_ empty: none), kept from
+  // the last step when they are still what they would be (stops_version_).
+  void begin_tour_to_go(const sim::KnowledgeMap& k, Cell agent);
   // Tour weight: steps from `goal` over the stops the cells in virtual_cells_ (the path to goal) leave.
   std::int64_t tour_to_go(int goal);
 
@@ -232,6 +233,7 @@ class FrontierPlanner final : public Planner {
   std::vector<int> view_cells_;
   std::uint32_t view_generation_ = 0;
   std::vector<std::uint8_t> view_knowledge_;  // the knowledge of the last begin_view
+  std::uint64_t knowledge_version_ = 0;       // begin_view counts every change of the knowledge
   int view_width_ = 0;
   sim::SensorConfig view_sensor_{};
   std::vector<std::uint32_t> stamp_;  // per-cell mark so each utility counts a cell once
@@ -292,6 +294,11 @@ class FrontierPlanner final : public Planner {
   std::vector<int> stop_order_;           // scratch: the tour order of the stops left
   std::vector<int> cluster_stop_;         // per cluster: its stop index (-1: not a stop)
   std::vector<std::int64_t> tour_costs_;  // per path-gain goal: steps to it plus its tour
+  // The stops, their fields and edges depend only on the knowledge and on which cells are reachable, so a step
+  // with the knowledge of the last begin_tour_to_go and the agent still in its component (a move through known
+  // space: about a third of an episode's moves) reuses them.
+  std::uint64_t stops_version_ = 0;  // knowledge_version_ when they were built (0: never)
+  int stops_agent_ = -1;             // a cell of the component they were built for
 };
 
 }  // namespace surveyor::planning

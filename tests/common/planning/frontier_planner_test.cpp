@@ -116,7 +116,7 @@ DrawnState drawn_state(std::vector<std::string> rows) {
 // A corridor with a two-cell alcove above it, left of the agent, that only corridor cells 7-10 steps away
 // can see (a pocket), and, 21 cells right of the agent (just beyond its sensor), the doorway of an
 // unknown room that cells up to 20 steps farther see into. The agent has sensed from where it stands.
-DrawnState alcove_and_room() {
+std::vector<std::string> drawn_rows_of_alcove_and_room() {
   std::vector<std::string> rows(13, std::string(57, ' '));
   for (int x = 1; x <= 34; ++x) {
     rows[5][static_cast<std::size_t>(x)] = '#';
@@ -131,8 +131,10 @@ DrawnState alcove_and_room() {
       rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = wall && !(x == 35 && y == 6) ? '!' : '?';
     }
   }
-  return drawn_state(rows);
+  return rows;
 }
+
+DrawnState alcove_and_room() { return drawn_state(drawn_rows_of_alcove_and_room()); }
 
 // The goal the planner picks in `s` (its first decision).
 Cell first_goal(const FrontierConfig& config, const DrawnState& s) {
@@ -582,6 +584,56 @@ TEST(FrontierPlanner, TheViewCacheCountsAsAFreshCastAtEveryState) {
     }
   }
   ASSERT_GT(steps, 100);
+}
+
+// The tour weight's stops are kept across a move that reveals nothing. With them, every decision along an
+// episode is the one a fresh planner (which builds them) makes at that state; the defaults have no state
+// across steps but the previous goal, which breaks exact score ties only.
+TEST(FrontierPlanner, KeptTourStopsDecideAsAFreshPlanner) {
+  ASSERT_GT(FrontierConfig{}.tour_weight, 0.0);
+  for (const std::uint64_t seed : {100U, 101U}) {
+    const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, seed).maps.front();
+    sim::EnvConfig c;
+    c.target_exposure = 0.98;
+    sim::MappingEnv env(c);
+    env.reset(map);
+    FrontierPlanner kept(FrontierConfig{});
+    int steps = 0;
+    int idle_steps = 0;  // steps on which `kept` may reuse its stops
+    int last_exposed = -1;
+    while (!env.done()) {
+      const PlannerInput in{env.knowledge(), env.agent(), env.rays()};
+      if (env.knowledge().exposed_cells() == last_exposed) ++idle_steps;
+      last_exposed = env.knowledge().exposed_cells();
+      const std::optional<int> a = kept.act(in);
+      FrontierPlanner fresh(FrontierConfig{});
+      ASSERT_EQ(a, fresh.act(in)) << "seed " << seed << ", step " << steps;
+      ASSERT_TRUE(a.has_value());
+      env.step(*a);
+      ++steps;
+    }
+    EXPECT_GT(idle_steps, 20) << "seed " << seed;
+  }
+}
+
+// ... and are built again when the agent stands in another part of the same knowledge, which has other stops.
+TEST(FrontierPlanner, KeptTourStopsAreBuiltAgainForAnotherPartOfTheKnowledge) {
+  std::vector<std::string> rows = drawn_rows_of_alcove_and_room();
+  // A closed room below the corridor, known but for two cells: a stop of its own, unreachable from the corridor.
+  rows[9].replace(1, 20, std::string(20, '#'));
+  rows[10].replace(1, 20, "#" + std::string(18, '.') + "#");
+  rows[11].replace(1, 20, std::string(20, '#'));
+  rows[10][10] = rows[10][11] = '?';
+  const DrawnState s = drawn_state(rows);
+  FrontierConfig c;
+  c.tour_weight = 1.0;
+  c.tour_weight_min_cells = 1;  // as in TourWeightFinishesThePocketTheDoorwayGoalWouldLeaveOffTheWay
+  ASSERT_LT(first_goal(c, s).x, s.agent.x) << "a fresh planner heads for the alcove";
+  const sim::RayTable rays(sim::SensorConfig{});
+  FrontierPlanner planner(c);
+  ASSERT_TRUE(planner.act(PlannerInput{s.knowledge, Cell{3, 10}, rays}).has_value());  // the closed room's stops
+  ASSERT_TRUE(planner.act(PlannerInput{s.knowledge, s.agent, rays}).has_value());
+  EXPECT_LT(planner.last_goal() % s.map.width, s.agent.x) << "with the closed room's stops it would head right";
 }
 
 TEST(FrontierPlanner, CostUtilityBeatsNearestOnRoomMaps) {
