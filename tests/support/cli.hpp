@@ -32,7 +32,12 @@ inline CliResult run_command(const TempDir& dir, const std::string& command) {
 
 // Runs `surveyor <args>` with output captured in a file inside `dir`.
 inline CliResult run_surveyor(const TempDir& dir, const std::string& args) {
-  return run_command(dir, "'" + std::string(SURVEYOR_TEST_BIN_DIR) + "/surveyor' " + args);
+  // Appended piece by piece: gcc 12 reports a false -Wrestrict for "literal" + std::string here.
+  std::string command = "'";
+  command += SURVEYOR_TEST_BIN_DIR;
+  command += "/surveyor' ";
+  command += args;
+  return run_command(dir, command);
 }
 
 // Expects exit code 1 and the output to contain `needle` (usually the file or the option at fault).
