@@ -206,11 +206,11 @@ std::span<const int> FrontierPlanner::unknown_in_view(const PlannerInput& input,
   if (view_step_[ci] == view_generation_) {
     int* const begin = view_cells_.data() + view_begin_[ci];
     int* const end = view_cells_.data() + view_end_[ci];
-    const int* const first_known = std::find_if(begin, end, [v](int c) { return v[c] != sim::kUnknownValue; });
+    int* const first_known = std::find_if(begin, end, [v](int c) { return v[c] != sim::kUnknownValue; });
     if (first_known == end) return {begin, end};
     // Cells that became free do not stop a ray, so a fresh cast would list the same cells less the known ones;
     // only a cell that became an obstacle cuts its rays short and needs the cast again.
-    if (std::none_of(first_known, static_cast<const int*>(end), [v](int c) { return v[c] == sim::kObstacleValue; })) {
+    if (std::none_of(first_known, end, [v](int c) { return v[c] == sim::kObstacleValue; })) {
       int* const kept_end = std::remove_if(begin, end, [v](int c) { return v[c] != sim::kUnknownValue; });
       view_end_[ci] = static_cast<std::uint32_t>(kept_end - view_cells_.data());
       return {begin, kept_end};

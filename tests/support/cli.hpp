@@ -40,11 +40,16 @@ inline CliResult run_surveyor(const TempDir& dir, const std::string& args) {
   return run_command(dir, command);
 }
 
-// Expects exit code 1 and the output to contain `needle` (usually the file or the option at fault).
+// Expects exit code 1 and the output to contain `needle` (usually the file or the option at fault); `what`
+// (the command or its arguments) names the case in a failure message.
+inline void expect_refusal(const CliResult& r, const std::string& what, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, 1) << what << "\n" << r.output;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << what << "\n" << r.output;
+}
+
+// expect_refusal for `surveyor <args>`.
 inline void expect_cli_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
-  const CliResult r = run_surveyor(dir, args);
-  EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
-  EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+  expect_refusal(run_surveyor(dir, args), args, needle);
 }
 
 }  // namespace surveyor::testing

@@ -8,6 +8,7 @@
 #include "common/maps/generate.hpp"
 #include "common/util/atomic_file.hpp"
 #include "tests/support/error_of.hpp"
+#include "tests/support/map_set_file.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/test_maps.hpp"
 
@@ -15,23 +16,8 @@ namespace surveyor::maps {
 namespace {
 
 using surveyor::testing::error_of;
+using surveyor::testing::map_set_container;
 using surveyor::testing::TempDir;
-
-// A map-set file around `payload`, with a correct header: lets tests store what write_map_set refuses.
-std::string container(const std::vector<std::uint8_t>& payload) {
-  uLongf packed_len = compressBound(static_cast<uLong>(payload.size()));
-  std::vector<std::uint8_t> packed(packed_len);
-  EXPECT_EQ(compress2(packed.data(), &packed_len, payload.data(), static_cast<uLong>(payload.size()), 9), Z_OK);
-  detail::ByteWriter file;
-  const std::uint8_t magic[8] = {'S', 'V', 'Y', 'M', 'A', 'P', 'S', 0};
-  file.bytes(magic);
-  file.u32(kMapSetVersion);
-  file.u32(static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), payload.data(), static_cast<uInt>(payload.size()))));
-  file.u64(payload.size());
-  file.u64(packed_len);
-  file.bytes(std::span(packed.data(), packed_len));
-  return std::string(file.buffer().begin(), file.buffer().end());
-}
 
 // Payload holding one 2 x 1 map whose cells and start the caller chooses.
 std::vector<std::uint8_t> one_map_payload(std::uint8_t obstacle_bits, std::uint16_t start_x, std::uint16_t width = 2) {
@@ -139,11 +125,13 @@ TEST(MapSet, ChecksumAndCompressedDataCorruptionAreDetected) {
 TEST(MapSet, MapsThatFailValidationAreNamedByIndex) {
   TempDir dir;
   // Start (1, 0) on the obstacle of cells [free, wall].
-  std::string msg = error_of([&] { (void)read_map_set(dir.write("wall.maps", container(one_map_payload(0x02, 1)))); });
+  std::string msg =
+      error_of([&] { (void)read_map_set(dir.write("wall.maps", map_set_container(one_map_payload(0x02, 1)))); });
   EXPECT_NE(msg.find("wall.maps: map 0 ('tiny'): start (1, 0) is inside a wall"), std::string::npos) << msg;
-  msg = error_of([&] { (void)read_map_set(dir.write("full.maps", container(one_map_payload(0x03, 0)))); });
+  msg = error_of([&] { (void)read_map_set(dir.write("full.maps", map_set_container(one_map_payload(0x03, 0)))); });
   EXPECT_NE(msg.find("no free cell"), std::string::npos) << msg;
-  msg = error_of([&] { (void)read_map_set(dir.write("wide.maps", container(one_map_payload(0x00, 0, 9000)))); });
+  msg =
+      error_of([&] { (void)read_map_set(dir.write("wide.maps", map_set_container(one_map_payload(0x00, 0, 9000)))); });
   EXPECT_NE(msg.find("outside 1..4096"), std::string::npos) << msg;
 }
 
@@ -151,7 +139,7 @@ TEST(MapSet, PayloadCutShortInsideAMapIsReported) {
   TempDir dir;
   std::vector<std::uint8_t> payload = one_map_payload(0x00, 0);
   payload.pop_back();  // lose the building bits
-  const std::string msg = error_of([&] { (void)read_map_set(dir.write("short.maps", container(payload))); });
+  const std::string msg = error_of([&] { (void)read_map_set(dir.write("short.maps", map_set_container(payload))); });
   EXPECT_NE(msg.find("data ends early in map 0"), std::string::npos) << msg;
 }
 
@@ -178,7 +166,7 @@ TEST(MapSet, RandomlyCorruptedPayloadsThrowAndNeverCrash) {
       bad[at] = static_cast<std::uint8_t>(state >> 13);
     }
     if (trial % 5 == 0) bad.resize(bad.size() - (state >> 40) % bad.size());
-    const auto path = dir.write("fuzz.maps", container(bad));
+    const auto path = dir.write("fuzz.maps", map_set_container(bad));
     try {
       (void)read_map_set(path);
     } catch (const std::runtime_error& e) {
