@@ -185,6 +185,12 @@ void FrontierPlanner::begin_view(const PlannerInput& input) {
     same = same && view_knowledge_[c] == v[c];
   }
   if (!(same && refines)) ++knowledge_version_;
+  // Casts stop at the blockers too, so another set of blockers makes every entry stale.
+  const std::span<const std::uint8_t> blockers = input.view_blockers;
+  if (!std::equal(blockers.begin(), blockers.end(), view_blockers_.begin(), view_blockers_.end())) {
+    refines = false;
+    view_blockers_.assign(blockers.begin(), blockers.end());
+  }
   view_knowledge_.assign(v, v + cells);
   view_width_ = k.width();
   view_sensor_ = sensor;
@@ -220,7 +226,9 @@ std::span<const int> FrontierPlanner::unknown_in_view(const PlannerInput& input,
   view_begin_[ci] = static_cast<std::uint32_t>(view_cells_.size());
   sim::cast_rays(
       input.rays, i % k.width(), i / k.width(), k.width(), k.height(),
-      [v](int c) { return v[c] == sim::kObstacleValue; },
+      [v, blockers = input.view_blockers.data(), any = !input.view_blockers.empty()](int c) {
+        return v[c] == sim::kObstacleValue || (any && blockers[c] != 0);
+      },
       [&](int c) {
         if (v[c] == sim::kUnknownValue) view_cells_.push_back(c);
       });

@@ -6,7 +6,8 @@
 //  - kNearest (Yamauchi 1997): the closest frontier cell;
 //  - kCostUtility: the cell maximising a cost-utility score of
 //        utility = unknown cells its 16 rays would cross, casting into the known map with unknown cells
-//                  treated as open (stopping at known obstacles), each cell counted once;
+//                  treated as open (stopping at known obstacles, and at the view blockers when the input
+//                  has them: a predicted wall, frontier+prior), each cell counted once;
 //        cost    = shortest-path steps from the agent over known free cells;
 //    in one of two forms: kLinear  score = utility - lambda * cost
 //                         kExp     score = utility * exp(-lambda * cost)
@@ -233,6 +234,7 @@ class FrontierPlanner final : public Planner {
   std::vector<int> view_cells_;
   std::uint32_t view_generation_ = 0;
   std::vector<std::uint8_t> view_knowledge_;  // the knowledge of the last begin_view
+  std::vector<std::uint8_t> view_blockers_;   // ... and its PlannerInput::view_blockers
   std::uint64_t knowledge_version_ = 0;       // begin_view counts every change of the knowledge
   int view_width_ = 0;
   sim::SensorConfig view_sensor_{};

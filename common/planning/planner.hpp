@@ -4,6 +4,7 @@
 // the true map.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "common/grid/map.hpp"
@@ -16,6 +17,10 @@ struct PlannerInput {
   const sim::KnowledgeMap& knowledge;
   Cell agent;
   const sim::RayTable& rays;
+  // Optional layout prior for gain estimates: [height * width], nonzero for an unknown cell that rays stop at
+  // (a predicted obstacle), as they stop at a known one. Only what a move is expected to reveal reads it;
+  // paths, frontiers and the exposure never do. Empty: unknown cells are open to the rays.
+  std::span<const std::uint8_t> view_blockers = {};
 };
 
 class Planner {

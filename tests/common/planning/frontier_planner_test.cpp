@@ -530,6 +530,65 @@ TEST(FrontierPlanner, UtilityCountsUnknownCellsOnceTreatingUnknownAsOpen) {
   EXPECT_EQ(planner.utility(in, map.index(2, 1)), 1);  // range 2: reaches (4,1) only
 }
 
+// View blockers (a layout prior: predicted obstacles) stop the rays as known obstacles do, after counting the
+// blocking cell; a planner that counted with one set of blockers counts afresh with another.
+TEST(FrontierPlanner, ViewBlockersStopTheRaysAfterCountingTheBlockingCell) {
+  const Map map = testing::empty_room(8, 1);  // an 8-cell corridor, x = 1..8; outside the building around it
+  sim::EnvConfig c;
+  c.sensor = sim::SensorConfig{4, 4};
+  c.target_exposure = 1.0;
+  sim::MappingEnv env(c);
+  env.reset(map);  // start (1,1) sees (2,1) .. (5,1); (6,1) .. (8,1) unknown
+  FrontierPlanner planner(FrontierConfig{});
+  const PlannerInput open{env.knowledge(), env.agent(), env.rays()};
+  std::vector<std::uint8_t> blockers(map.obstacle.size(), 0);
+  blockers[static_cast<std::size_t>(map.index(7, 1))] = 1;
+  const PlannerInput blocked{env.knowledge(), env.agent(), env.rays(), blockers};
+  const int from = map.index(5, 1);
+  EXPECT_EQ(planner.utility(open, from), 3);     // (6,1) (7,1) (8,1)
+  EXPECT_EQ(planner.utility(blocked, from), 2);  // (6,1) and the blocker (7,1)
+  EXPECT_EQ(planner.utility(open, from), 3);
+  blockers[static_cast<std::size_t>(map.index(7, 1))] = 0;
+  blockers[static_cast<std::size_t>(map.index(6, 1))] = 1;
+  EXPECT_EQ(planner.utility(blocked, from), 1);  // the same span, new contents
+}
+
+// Along an episode planned with blockers that change as the knowledge does, the view cache still counts what a
+// fresh planner counts with the same blockers.
+TEST(FrontierPlanner, TheViewCacheFollowsChangingViewBlockers) {
+  const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps.front();
+  sim::EnvConfig c;
+  c.target_exposure = 0.98;
+  sim::MappingEnv env(c);
+  env.reset(map);
+  FrontierPlanner planner(FrontierConfig{});
+  std::vector<std::uint8_t> blockers(map.obstacle.size(), 0);
+  const int w = map.width;
+  int steps = 0;
+  int compared = 0;
+  while (!env.done()) {
+    // Every unknown wall cell on a diagonal stripe: a partial, moving prior.
+    for (std::size_t i = 0; i < blockers.size(); ++i) {
+      const int x = static_cast<int>(i) % w, y = static_cast<int>(i) / w;
+      blockers[i] = env.knowledge().values()[i] == sim::kUnknownValue && map.obstacle[i] != 0 && (x + y) % 3 != 0;
+    }
+    const PlannerInput in{env.knowledge(), env.agent(), env.rays(), blockers};
+    const std::optional<int> a = planner.act(in);
+    ASSERT_TRUE(a.has_value());
+    if (++steps % 20 == 0) {
+      FrontierPlanner fresh(FrontierConfig{});
+      for (int i = 0; i < w * map.height; ++i) {
+        if (env.knowledge().values()[i] != sim::kFreeValue) continue;
+        ASSERT_EQ(planner.utility(in, i), fresh.utility(in, i)) << "step " << steps << ", cell " << i;
+        ++compared;
+      }
+    }
+    env.step(*a);
+  }
+  EXPECT_GT(steps, 100);
+  EXPECT_GT(compared, 1000);
+}
+
 // The view cache keeps each cell's cast across steps and re-casts it only when one of its cells became known:
 // along an episode, a planner that has planned every step counts what a fresh one counts from every known free
 // cell; and when the knowledge does more than refine (here a known free cell turns obstacle, as a
