@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "common/predict/threshold.hpp"
-
 namespace surveyor::predict {
 
 PredictedPlanner::PredictedPlanner(Synthesizer synthesizer, const PredictedPlannerConfig& config, std::string label,
@@ -18,24 +16,11 @@ PredictedPlanner::PredictedPlanner(Synthesizer synthesizer, const PredictedPlann
       inner_(inner ? std::move(inner) : std::make_unique<planning::FrontierPlanner>(config.frontier)),
       fallback_(config.frontier) {}
 
-namespace {
-PredictedPlanner::Synthesizer synthesizer_of(std::shared_ptr<ProbabilitySource> source, const Thresholds& thresholds) {
-  if (!source) throw std::invalid_argument("frontier+pred: no probability source");
-  validate(thresholds, "frontier+pred");
-  return [source = std::move(source), thresholds](std::span<const std::uint8_t> cells, int width,
-                                                  int height) -> std::optional<std::vector<std::uint8_t>> {
-    std::optional<std::vector<float>> p = source->probabilities(cells, width, height);
-    if (!p) return std::nullopt;
-    return synthesize(cells, *p, thresholds);
-  };
-}
-}  // namespace
-
 PredictedPlanner::PredictedPlanner(std::shared_ptr<ProbabilitySource> source, const Thresholds& thresholds,
                                    const PredictedPlannerConfig& config, std::string label,
                                    std::shared_ptr<PredictionUse> use, std::unique_ptr<planning::Planner> inner)
-    : PredictedPlanner(synthesizer_of(std::move(source), thresholds), config, std::move(label), std::move(use),
-                       std::move(inner)) {}
+    : PredictedPlanner(thresholded(std::move(source), thresholds, "frontier+pred"), config, std::move(label),
+                       std::move(use), std::move(inner)) {}
 
 PredictedPlanner::PredictedPlanner(const std::shared_ptr<Predictor>& predictor, const PredictedPlannerConfig& config,
                                    std::string label, std::unique_ptr<planning::Planner> inner)

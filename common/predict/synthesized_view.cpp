@@ -10,6 +10,18 @@
 
 namespace surveyor::predict {
 
+SynthesizedView::Synthesizer thresholded(std::shared_ptr<ProbabilitySource> source, const Thresholds& thresholds,
+                                         const char* who) {
+  if (!source) throw std::invalid_argument(fmt::format("{}: no probability source", who));
+  validate(thresholds, who);
+  return [source = std::move(source), thresholds](std::span<const std::uint8_t> cells, int width,
+                                                  int height) -> std::optional<std::vector<std::uint8_t>> {
+    std::optional<std::vector<float>> p = source->probabilities(cells, width, height);
+    if (!p) return std::nullopt;
+    return synthesize(cells, *p, thresholds);
+  };
+}
+
 SynthesizedView::SynthesizedView(Synthesizer synthesizer, int predict_every_cells, const char* who)
     : synthesizer_(std::move(synthesizer)), predict_every_cells_(predict_every_cells) {
   if (!synthesizer_) throw std::invalid_argument(fmt::format("{}: no predictor", who));

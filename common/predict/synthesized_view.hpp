@@ -17,11 +17,14 @@
 // paper's 16-ray sensor all 8 neighbours are observed after every sweep; it matters for sparser sensors.)
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "common/grid/map.hpp"
+#include "common/predict/probability_source.hpp"
+#include "common/predict/threshold.hpp"
 #include "common/sim/knowledge.hpp"
 
 namespace surveyor::predict {
@@ -67,5 +70,11 @@ class SynthesizedView {
   double prediction_seconds_ = 0.0;
   std::int64_t masked_neighbours_ = 0;
 };
+
+// The synthesizer of `source`'s probabilities thresholded with `thresholds` and overlaid with the
+// observation; nullopt where the source has no answer. Throws std::invalid_argument naming `who` for a null
+// source or invalid thresholds.
+[[nodiscard]] SynthesizedView::Synthesizer thresholded(std::shared_ptr<ProbabilitySource> source,
+                                                       const Thresholds& thresholds, const char* who);
 
 }  // namespace surveyor::predict
