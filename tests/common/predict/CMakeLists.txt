@@ -1,1 +1,1 @@
-surveyor_add_test(test_predict SOURCES predict_test.cpp dataset_test.cpp predicted_planner_test.cpp LIBS surveyor_predict surveyor_maps)
+surveyor_add_test(test_predict SOURCES predict_test.cpp dataset_test.cpp predicted_planner_test.cpp prior_gain_planner_test.cpp LIBS surveyor_predict surveyor_maps)

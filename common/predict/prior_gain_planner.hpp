@@ -1,0 +1,57 @@
+#pragma once
+// frontier+prior: the cost-utility frontier planner on the observed map, with the map predictor as a layout
+// prior for its gain estimates only. The planner's rays count the unknown cells a viewpoint would expose; on
+// the observation alone they pass through every unknown cell, so a viewpoint that faces the back of an unseen
+// wall is credited with the room behind it. Here an unknown cell the predictor decides is an obstacle (at
+// delta_obstacle; delta_free plays no part) stops the rays, as a known obstacle does
+// (PlannerInput::view_blockers). The predictor runs as for frontier+pred (SynthesizedView).
+//
+// Unlike frontier+pred nothing predicted counts as explored: paths run over observed free cells, frontiers
+// are the observed ones, and the episode's exposure is the observed exposure (this planner is not a
+// MapSynthesis). Its result is therefore the frontier planner's task, measured the same way, with a better
+// guess of what each move reveals. When the source has no answer (the service is down or late) the step is
+// planned without blockers, as the plain frontier planner, and counted (unpredicted_moves).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/planning/frontier_planner.hpp"
+#include "common/predict/probability_source.hpp"
+#include "common/predict/synthesized_view.hpp"
+#include "common/predict/threshold.hpp"
+
+namespace surveyor::predict {
+
+class PriorGainPlanner final : public planning::Planner {
+ public:
+  // `label` names the predictor in name(); `use` (optional, shared by the planners of one evaluation) gets
+  // this planner's moves and unpredicted moves. Throws std::invalid_argument for an empty synthesizer,
+  // predict_every_cells < 1 or a bad frontier config.
+  PriorGainPlanner(SynthesizedView::Synthesizer synthesizer, const planning::FrontierConfig& frontier,
+                   int predict_every_cells, std::string label, std::shared_ptr<PredictionUse> use = {});
+  // Probabilities from `source`, thresholded with `thresholds` (validated).
+  PriorGainPlanner(std::shared_ptr<ProbabilitySource> source, const Thresholds& thresholds,
+                   const planning::FrontierConfig& frontier, int predict_every_cells, std::string label,
+                   std::shared_ptr<PredictionUse> use = {});
+
+  [[nodiscard]] std::string name() const override;
+  void reset() override;
+  std::optional<int> act(const planning::PlannerInput& input) override;
+  // Moves planned without blockers because the source had no prediction, since construction.
+  [[nodiscard]] std::int64_t unpredicted_moves() const { return unpredicted_moves_; }
+  // The blockers of the last act(): nonzero for an unknown cell predicted to be an obstacle.
+  [[nodiscard]] const std::vector<std::uint8_t>& blockers() const { return blockers_; }
+
+ private:
+  SynthesizedView view_;
+  planning::FrontierPlanner planner_;
+  std::string label_;
+  int predict_every_cells_;
+  std::shared_ptr<PredictionUse> use_;
+  std::vector<std::uint8_t> blockers_;
+  std::int64_t unpredicted_moves_ = 0;
+};
+
+}  // namespace surveyor::predict
