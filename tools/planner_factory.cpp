@@ -12,6 +12,7 @@
 #include "common/dds/run_scope.hpp"
 #include "common/predict/predicted_planner.hpp"
 #include "common/predict/predictor.hpp"
+#include "common/predict/prior_gain_planner.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
 #include "predictor_service/service_source.hpp"
@@ -94,7 +95,9 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
   cmd.add_option(
          "--planner", options.name,
          "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor "
-         "or --predictor-service), ppo+pred (needs --checkpoint; its predictor and δs unless given)")
+         "or --predictor-service), frontier+prior (the frontier planner on the observed map whose rays stop at "
+         "predicted obstacles: needs --predictor or --predictor-service), ppo+pred (needs --checkpoint; its "
+         "predictor and δs unless given)")
       ->capture_default_str();
   cmd.add_option("--predictor", options.predictor,
                  "+pred planners: map predictor checkpoint (.safetensors with its tuned deltas)");
@@ -166,7 +169,8 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
   }
   if (!(config.lambda >= 0.0)) throw std::invalid_argument(fmt::format("--lambda {} must be >= 0", config.lambda));
   const bool ppo = options.name == "ppo" || options.name == "ppo+pred";
-  const bool pred = options.name == "frontier+pred" || options.name == "ppo+pred";
+  const bool prior = options.name == "frontier+prior";
+  const bool pred = options.name == "frontier+pred" || options.name == "ppo+pred" || prior;
   if (!ppo && (!options.checkpoint.empty() || options.sample || options.fallback_after != 0)) {
     throw std::invalid_argument(fmt::format(
         "--checkpoint, --sample and --fallback-after apply to --planner ppo and ppo+pred, not '{}'", options.name));
@@ -175,7 +179,7 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
                 options.delta_free != -1.0 || options.delta_obstacle != -1.0)) {
     throw std::invalid_argument(
         fmt::format("--predictor, --predictor-service, --predict-every-cells, --delta-free and --delta-obstacle "
-                    "apply to --planner frontier+pred and ppo+pred, not '{}'",
+                    "apply to --planner frontier+pred, frontier+prior and ppo+pred, not '{}'",
                     options.name));
   }
   if (ppo) {
@@ -229,6 +233,18 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
         throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", flag, value));
     }
     const predict::PredictedPlannerConfig pc{config, predict_every_cells};
+    // The planner over a source of probabilities: frontier+prior reads them for its gain estimates only, the
+    // others plan on the synthesised map.
+    const auto planner_on = [prior, pc](
+                                std::shared_ptr<predict::ProbabilitySource> source, const predict::Thresholds& t,
+                                const std::string& label, const std::shared_ptr<predict::PredictionUse>& counts,
+                                std::unique_ptr<planning::Planner> policy) -> std::unique_ptr<planning::Planner> {
+      if (prior) {
+        return std::make_unique<predict::PriorGainPlanner>(std::move(source), t, pc.frontier, pc.predict_every_cells,
+                                                           label, counts);
+      }
+      return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, counts, std::move(policy));
+    };
     if (options.predictor_service) {
       if (delta_free < 0.0 || delta_obstacle < 0.0) {
         throw std::invalid_argument(
@@ -249,10 +265,9 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
           "timeout {} ms)",
           client.run, t.delta_free, t.delta_obstacle, options.predictor_timeout_ms);
       if (!use) use = std::make_shared<predict::PredictionUse>();
-      return [pc, client, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
-        auto source = std::make_shared<predictor_service::ServiceProbabilitySource>(client, kServiceRetry, use);
-        return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, use,
-                                                           inner ? inner() : nullptr);
+      return [planner_on, client, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
+        return planner_on(std::make_shared<predictor_service::ServiceProbabilitySource>(client, kServiceRetry, use), t,
+                          label, use, inner ? inner() : nullptr);
       };
     }
     const predict::Thresholds t = learner::prediction_thresholds(predict::Predictor::load(predictor, 1).thresholds(),
@@ -262,15 +277,14 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     const std::string label =
         fmt::format("{} (delta_free={:g}, delta_obstacle={:g}{})", std::filesystem::path(path).filename().string(),
                     t.delta_free, t.delta_obstacle, override_deltas ? ", overriding the predictor checkpoint's" : "");
-    return [pc, path, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
-      auto source = std::make_shared<predict::LocalProbabilitySource>(
-          std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1)));
-      return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, use,
-                                                         inner ? inner() : nullptr);
+    return [planner_on, path, label, t, use, inner]() -> std::unique_ptr<planning::Planner> {
+      return planner_on(std::make_shared<predict::LocalProbabilitySource>(
+                            std::make_shared<predict::Predictor>(predict::Predictor::load(path, 1))),
+                        t, label, use, inner ? inner() : nullptr);
     };
   } else {
-    throw std::invalid_argument(
-        fmt::format("--planner '{}' is not one of: frontier, nearest, ppo, frontier+pred, ppo+pred", options.name));
+    throw std::invalid_argument(fmt::format(
+        "--planner '{}' is not one of: frontier, nearest, ppo, frontier+pred, frontier+prior, ppo+pred", options.name));
   }
   return
       [config]() -> std::unique_ptr<planning::Planner> { return std::make_unique<planning::FrontierPlanner>(config); };

@@ -2,8 +2,9 @@
 // Builds planners by their stable names: frontier (cost-utility), nearest, ppo (a trained policy from
 // --checkpoint, optionally with the frontier fallback), frontier+pred (the cost-utility planner on the map
 // predictor's synthesised map, --predictor CHECKPOINT for a local copy of the network or --predictor-service
-// for a surveyor-predictor over DDS), ppo+pred (a PPO policy trained with prediction in the loop, on the same
-// synthesised map: --checkpoint; its predictor, δs and cadence unless given).
+// for a surveyor-predictor over DDS), frontier+prior (the cost-utility planner on the observed map, its rays
+// stopped by the predicted obstacles of the same predictor sources), ppo+pred (a PPO policy trained with prediction in
+// the loop, on the same synthesised map: --checkpoint; its predictor, δs and cadence unless given).
 #include <cstdint>
 #include <functional>
 #include <limits>

@@ -145,6 +145,41 @@ TEST(EvalCli, FrontierPlusPredWithoutAUsablePredictorExitsOneNamingIt) {
       "--delta-obstacle 1.5");
 }
 
+// frontier+prior: the predictor shapes the gain estimates only, so the episodes are judged on the observed map
+// as the frontier planner's are (no exposure with prediction, the final map is the observation).
+TEST(EvalCli, FrontierPlusPriorIsJudgedOnTheObservedMap) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 1000 --out " + set).exit_code, 0);
+  const std::string out = dir.file("prior.json").string();
+  const auto r =
+      run_surveyor(dir, "eval --maps " + set + " --planner frontier+prior --predictor " + shipped_predictor() +
+                            " --delta-obstacle 0.5 --target 0.85 --threads 1 --json " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rays stopped by the predicted obstacles of predictor_d1.safetensors"), std::string::npos)
+      << r.output;
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j.at("planner").get<std::string>(), "frontier+prior-delta");
+  EXPECT_FALSE(j.at("summary").at("prediction").get<bool>());
+  for (const auto& e : j.at("episodes")) {
+    EXPECT_EQ(e.at("collisions").get<int>(), 0);
+    EXPECT_TRUE(e.at("success").get<bool>());
+    EXPECT_GE(e.at("final_exposure").get<double>(), 0.85);
+    EXPECT_DOUBLE_EQ(e.at("map").at("correct").get<double>(), e.at("map").at("decided").get<double>());
+  }
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+prior",
+                     "--planner frontier+prior needs --predictor");
+  expect_cli_failure(
+      dir, "eval --maps " + set + " --planner frontier+prior --predictor " + dir.file("gone.safetensors").string(),
+      "gone.safetensors");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+prior --predictor-service",
+                     "--predictor-service needs --delta-free and --delta-obstacle");
+  expect_cli_failure(
+      dir,
+      "eval --maps " + set + " --planner frontier+prior --predictor " + shipped_predictor() + " --delta-obstacle -0.5",
+      "--delta-obstacle -0.5 is outside [0, 1]");
+}
+
 // ppo+pred: a policy trained with the predictor in the loop carries the predictor and its δs, so
 // `eval --planner ppo+pred --checkpoint` needs no other flag.
 TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAlone) {
