@@ -54,11 +54,7 @@ std::optional<int> PredictedPlanner::act(const planning::PlannerInput& input) {
     action = fallback_.act(input);
     if (action) ++fallback_moves_;
   }
-  if (action) {
-    const bool unpredicted = view_.unpredicted();
-    unpredicted_moves_ += unpredicted ? 1 : 0;
-    if (use_) use_->add({.moves = 1, .unpredicted_moves = unpredicted ? 1 : 0});
-  }
+  if (action) view_.count_move(use_.get());
   return action;
 }
 

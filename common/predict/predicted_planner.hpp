@@ -71,7 +71,7 @@ class PredictedPlanner final : public planning::Planner, public planning::MapSyn
   // Predicted cells next to the agent that the planner treated as unknown (see Safety), since construction.
   [[nodiscard]] std::int64_t masked_neighbours() const { return view_.masked_neighbours(); }
   // Moves planned on the observation alone because the source had no prediction, since construction.
-  [[nodiscard]] std::int64_t unpredicted_moves() const { return unpredicted_moves_; }
+  [[nodiscard]] std::int64_t unpredicted_moves() const { return view_.unpredicted_moves(); }
 
  private:
   SynthesizedView view_;
@@ -81,7 +81,6 @@ class PredictedPlanner final : public planning::Planner, public planning::MapSyn
   std::unique_ptr<planning::Planner> inner_;  // on the synthesised map
   planning::FrontierPlanner fallback_;        // on the observed map
   std::int64_t fallback_moves_ = 0;
-  std::int64_t unpredicted_moves_ = 0;
 };
 
 }  // namespace surveyor::predict

@@ -40,11 +40,7 @@ std::optional<int> PriorGainPlanner::act(const planning::PlannerInput& input) {
   for (std::size_t i = 0; i < synthesized.size(); ++i)
     blockers_[i] = observed[i] == sim::kUnknownValue && synthesized[i] == sim::kObstacleValue ? 1 : 0;
   const std::optional<int> action = planner_.act(planning::PlannerInput{k, input.agent, input.rays, blockers_});
-  if (action) {
-    const bool unpredicted = view_.unpredicted();
-    unpredicted_moves_ += unpredicted ? 1 : 0;
-    if (use_) use_->add({.moves = 1, .unpredicted_moves = unpredicted ? 1 : 0});
-  }
+  if (action) view_.count_move(use_.get());
   return action;
 }
 

@@ -40,7 +40,7 @@ class PriorGainPlanner final : public planning::Planner {
   void reset() override;
   std::optional<int> act(const planning::PlannerInput& input) override;
   // Moves planned without blockers because the source had no prediction, since construction.
-  [[nodiscard]] std::int64_t unpredicted_moves() const { return unpredicted_moves_; }
+  [[nodiscard]] std::int64_t unpredicted_moves() const { return view_.unpredicted_moves(); }
   // The blockers of the last act(): nonzero for an unknown cell predicted to be an obstacle.
   [[nodiscard]] const std::vector<std::uint8_t>& blockers() const { return blockers_; }
 
@@ -51,7 +51,6 @@ class PriorGainPlanner final : public planning::Planner {
   int predict_every_cells_;
   std::shared_ptr<PredictionUse> use_;
   std::vector<std::uint8_t> blockers_;
-  std::int64_t unpredicted_moves_ = 0;
 };
 
 }  // namespace surveyor::predict

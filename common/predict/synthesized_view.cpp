@@ -95,4 +95,9 @@ const sim::KnowledgeMap& SynthesizedView::planning_map(const sim::KnowledgeMap& 
   return plan_;
 }
 
+void SynthesizedView::count_move(PredictionUse* use) {
+  unpredicted_moves_ += unpredicted_ ? 1 : 0;
+  if (use) use->add({.moves = 1, .unpredicted_moves = unpredicted_ ? 1 : 0});
+}
+
 }  // namespace surveyor::predict

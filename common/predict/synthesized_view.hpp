@@ -8,7 +8,8 @@
 // last run (1: every time the observation changed; a step that reveals nothing leaves the network's input
 // and so its output unchanged). Between runs the synthesised map is the last prediction with the current
 // observation overlaid. When the synthesizer has no answer (the predictor service is down or late), the
-// synthesised map is the observation itself (unpredicted() is true) and the next change asks again.
+// synthesised map is the observation itself and the next change asks again; a move planned on it counts as
+// unpredicted (count_move).
 //
 // Safety (planning_map). Moves are judged on the true map, and a predicted free cell may be a wall, so no
 // move may depend on a prediction: the agent's 8 neighbours keep their observed value in the planning map
@@ -48,8 +49,11 @@ class SynthesizedView {
   // stay unknown (Safety, above). Valid until the next call.
   [[nodiscard]] const sim::KnowledgeMap& planning_map(const sim::KnowledgeMap& knowledge, Cell agent);
 
-  // The current synthesised map is the observation alone (the synthesizer had no answer for it).
-  [[nodiscard]] bool unpredicted() const { return unpredicted_; }
+  // Counts a move planned on the current synthesised map: unpredicted_moves() when that map is the observation
+  // alone (the synthesizer had no answer for it), and the move in `use` when given.
+  void count_move(PredictionUse* use);
+  // Moves counted while the synthesised map was the observation alone, since construction.
+  [[nodiscard]] std::int64_t unpredicted_moves() const { return unpredicted_moves_; }
   // Predictor runs that answered and their wall time, since construction.
   [[nodiscard]] std::int64_t predictions() const { return predictions_; }
   [[nodiscard]] double prediction_seconds() const { return prediction_seconds_; }
@@ -67,6 +71,7 @@ class SynthesizedView {
   Map open_;  // all-building, all-free map of the current size (to build the planning map)
   sim::KnowledgeMap plan_;
   std::int64_t predictions_ = 0;
+  std::int64_t unpredicted_moves_ = 0;
   double prediction_seconds_ = 0.0;
   std::int64_t masked_neighbours_ = 0;
 };
