@@ -284,6 +284,10 @@ std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
   } else if (s.has_map_score) {
     map = fmt::format("  map accuracy {:.2f}%", 100 * s.mean_map_accuracy);
   }
+  if (!s.prediction && s.predictions_per_episode > 0.0) {  // a predictor that informs the planner (frontier+prior)
+    map +=
+        fmt::format("  predictor {:.1f} runs/episode, {:.2f} ms/run", s.predictions_per_episode, s.mean_prediction_ms);
+  }
   return fmt::format(
              "{:<16} target {:.0f}%  maps {:>4}  success {:>6.2f}%  steps {:>6.1f} ({:.1f})  final exposure {:.2f}%  "
              "decision {:.3f} ms/step",

@@ -38,9 +38,10 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
   sim::StepResult r = env.reset(map);
   planner.reset();
   auto* synthesis = dynamic_cast<MapSynthesis*>(&planner);
+  const auto* cost = dynamic_cast<const PredictionCost*>(&planner);
   const std::int64_t fallback_before = planner.fallback_moves();
-  const std::int64_t predictions_before = synthesis != nullptr ? synthesis->predictions() : 0;
-  const double prediction_seconds_before = synthesis != nullptr ? synthesis->prediction_seconds() : 0.0;
+  const std::int64_t predictions_before = cost != nullptr ? cost->predictions() : 0;
+  const double prediction_seconds_before = cost != nullptr ? cost->prediction_seconds() : 0.0;
   EpisodeRecord rec;
   rec.map_id = map.name;
   rec.prediction = synthesis != nullptr;
@@ -81,9 +82,11 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
   rec.decision_seconds = std::chrono::duration<double>(thinking).count();
   const std::uint8_t* known = env.knowledge().values();
   rec.final_knowledge.assign(known, known + map.cell_count());
+  if (cost != nullptr) {
+    rec.predictions = cost->predictions() - predictions_before;
+    rec.prediction_seconds = cost->prediction_seconds() - prediction_seconds_before;
+  }
   if (synthesis != nullptr) {
-    rec.predictions = synthesis->predictions() - predictions_before;
-    rec.prediction_seconds = synthesis->prediction_seconds() - prediction_seconds_before;
     rec.map_score = score_map(map, synthesis->synthesized(env.knowledge()));
   } else {
     rec.map_score = score_map(map, rec.final_knowledge);

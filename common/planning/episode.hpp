@@ -22,19 +22,24 @@
 
 namespace surveyor::planning {
 
-// Implemented by the planners that plan on predicted cells (common/predict/predicted_planner.hpp).
-class MapSynthesis {
+// Implemented by the planners that run a map predictor (common/predict/), for the evaluation's cost report.
+class PredictionCost {
  public:
-  MapSynthesis() = default;
-  MapSynthesis(const MapSynthesis&) = delete;
-  MapSynthesis& operator=(const MapSynthesis&) = delete;
-  virtual ~MapSynthesis() = default;
+  PredictionCost() = default;
+  PredictionCost(const PredictionCost&) = delete;
+  PredictionCost& operator=(const PredictionCost&) = delete;
+  virtual ~PredictionCost() = default;
+  // Predictor runs and the wall time they took since construction.
+  [[nodiscard]] virtual std::int64_t predictions() const = 0;
+  [[nodiscard]] virtual double prediction_seconds() const = 0;
+};
+
+// Implemented by the planners that plan on predicted cells (common/predict/predicted_planner.hpp).
+class MapSynthesis : public PredictionCost {
+ public:
   // The synthesised map of `knowledge`: [height * width] cell codes (free 0, unknown 15, obstacle 30), with
   // every observed cell as observed. Valid until the next call or reset().
   [[nodiscard]] virtual std::span<const std::uint8_t> synthesized(const sim::KnowledgeMap& knowledge) = 0;
-  // Predictor runs and the wall time they took since construction (for the evaluation's cost report).
-  [[nodiscard]] virtual std::int64_t predictions() const = 0;
-  [[nodiscard]] virtual double prediction_seconds() const = 0;
 };
 
 // A final map against the truth, over the building cells. A decided cell is free or obstacle (not unknown).
@@ -78,9 +83,11 @@ struct EpisodeRecord {
   // Prediction (+pred planners only; otherwise prediction = false, observed = final_exposure).
   bool prediction = false;
   double final_observed_exposure = 0.0;  // observed cells only
-  std::int64_t predictions = 0;          // predictor runs during the episode
-  double prediction_seconds = 0.0;       // their wall time (part of decision_seconds)
-  MapScore map_score;                    // the final map (synthesised for +pred) against the truth
+  // Predictor runs during the episode and their wall time (part of decision_seconds), for every planner that
+  // runs one (PredictionCost: the +pred planners and frontier+prior); 0 otherwise.
+  std::int64_t predictions = 0;
+  double prediction_seconds = 0.0;
+  MapScore map_score;  // the final map (synthesised for +pred) against the truth
 };
 
 EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig& config);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/planning/episode.hpp"
 #include "common/planning/frontier_planner.hpp"
 #include "common/predict/probability_source.hpp"
 #include "common/predict/synthesized_view.hpp"
@@ -24,7 +25,7 @@
 
 namespace surveyor::predict {
 
-class PriorGainPlanner final : public planning::Planner {
+class PriorGainPlanner final : public planning::Planner, public planning::PredictionCost {
  public:
   // `label` names the predictor in name(); `use` (optional, shared by the planners of one evaluation) gets
   // this planner's moves and unpredicted moves. Throws std::invalid_argument for an empty synthesizer,
@@ -39,6 +40,8 @@ class PriorGainPlanner final : public planning::Planner {
   [[nodiscard]] std::string name() const override;
   void reset() override;
   std::optional<int> act(const planning::PlannerInput& input) override;
+  [[nodiscard]] std::int64_t predictions() const override { return view_.predictions(); }
+  [[nodiscard]] double prediction_seconds() const override { return view_.prediction_seconds(); }
   // Moves planned without blockers because the source had no prediction, since construction.
   [[nodiscard]] std::int64_t unpredicted_moves() const { return view_.unpredicted_moves(); }
   // The blockers of the last act(): nonzero for an unknown cell predicted to be an obstacle.

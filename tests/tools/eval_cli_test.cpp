@@ -161,9 +161,14 @@ TEST(EvalCli, FrontierPlusPriorIsJudgedOnTheObservedMap) {
   const auto j = nlohmann::json::parse(read_file(out));
   EXPECT_EQ(j.at("planner").get<std::string>(), "frontier+prior-delta");
   EXPECT_FALSE(j.at("summary").at("prediction").get<bool>());
+  // The predictor's runs and their cost are reported as for the +pred planners.
+  EXPECT_NE(r.output.find(" runs/episode, "), std::string::npos) << r.output;
+  EXPECT_GT(j.at("summary").at("predictions_per_episode").get<double>(), 1.0);
+  EXPECT_GT(j.at("summary").at("mean_prediction_ms").get<double>(), 0.0);
   for (const auto& e : j.at("episodes")) {
     EXPECT_EQ(e.at("collisions").get<int>(), 0);
     EXPECT_TRUE(e.at("success").get<bool>());
+    EXPECT_GT(e.at("predictions").get<int>(), 0);
     EXPECT_GE(e.at("final_exposure").get<double>(), 0.85);
     EXPECT_DOUBLE_EQ(e.at("map").at("correct").get<double>(), e.at("map").at("decided").get<double>());
   }

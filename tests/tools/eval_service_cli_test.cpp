@@ -1,6 +1,6 @@
-// `surveyor eval --planner frontier+pred --predictor-service` end to end with the real surveyor-predictor on
-// loopback DDS: the same episodes as with the local copy of the network, the fallback to planning without
-// prediction (a line and the counts in the JSON) when no service answers, and the bad flag combinations.
+// `surveyor eval --planner frontier+pred | frontier+prior --predictor-service` end to end with the real
+// surveyor-predictor on loopback DDS: the same episodes as with the local copy of the network, the fallback to planning
+// without prediction (a line and the counts in the JSON) when no service answers, and the bad flag combinations.
 #include <unistd.h>
 
 #include <chrono>
@@ -48,7 +48,9 @@ const std::string kDeltas = " --delta-free 0.93 --delta-obstacle 0.95";
 // so these decide every cell as the local network does, whatever the checkpoint.
 const std::string kHalfStepDeltas = " --delta-free 0.96470588235294118 --delta-obstacle 0.94901960784313725";
 
-TEST(EvalPredictorService, GivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
+// `planner` (frontier+pred or frontier+prior) through the service on two threads walks the episodes the local
+// copy of the network walks on one.
+void expect_service_episodes_match_local(const std::string& planner) {
   TempDir dir;
   const std::string set = make_d1_set(dir, 3);
   const std::string run = private_run();
@@ -57,10 +59,10 @@ TEST(EvalPredictorService, GivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
                                 dir.file("service.log"));
   const std::string local = dir.file("local.json").string();
   const std::string remote = dir.file("service.json").string();
-  auto r = run_surveyor(dir, "eval --maps " + set + " --planner frontier+pred --predictor " + shipped_predictor() +
+  auto r = run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --predictor " + shipped_predictor() +
                                  kHalfStepDeltas + " --target 0.85 --threads 1 --json " + local);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = run_surveyor(dir, "eval --maps " + set + " --planner frontier+pred --predictor-service --run " + run +
+  r = run_surveyor(dir, "eval --maps " + set + " --planner " + planner + " --predictor-service --run " + run +
                             kHalfStepDeltas + " --predictor-timeout-ms 20000 --target 0.85 --threads 2 --json " +
                             remote);
   ASSERT_EQ(r.exit_code, 0) << r.output << "\n" << service.log();
@@ -68,7 +70,7 @@ TEST(EvalPredictorService, GivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
   EXPECT_NE(r.output.find("; 0 of "), std::string::npos) << r.output;  // no step without prediction
   const auto a = nlohmann::json::parse(read_file(local));
   const auto b = nlohmann::json::parse(read_file(remote));
-  EXPECT_EQ(b.at("planner").get<std::string>(), "frontier+pred-service");
+  EXPECT_EQ(b.at("planner").get<std::string>(), planner + "-service");
   ASSERT_EQ(a.at("episodes").size(), b.at("episodes").size());
   std::int64_t steps = 0;
   for (std::size_t i = 0; i < a.at("episodes").size(); ++i) {
@@ -94,6 +96,14 @@ TEST(EvalPredictorService, GivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
   EXPECT_EQ(s.at("requests").get<std::int64_t>(), predictions);
   EXPECT_EQ(s.at("min_model_version").get<int>(), 1);
   EXPECT_EQ(s.at("max_model_version").get<int>(), 1);
+}
+
+TEST(EvalPredictorService, FrontierPlusPredGivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
+  expect_service_episodes_match_local("frontier+pred");
+}
+
+TEST(EvalPredictorService, FrontierPlusPriorGivesTheSameEpisodesAsTheLocalModelOnTwoThreads) {
+  expect_service_episodes_match_local("frontier+prior");
 }
 
 TEST(EvalPredictorService, WithoutAServicePlansWithoutPredictionAndSaysSo) {
