@@ -136,7 +136,9 @@ void add_eval_command(CLI::App& app, CommandTable& table) {
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--json", o->json_out, "write one record per map and a summary to this JSON file");
   cmd->add_option("--paths", o->paths_dir, "write a path figure (PNG) per episode into this folder");
-  cmd->add_option("--compare", o->compare, "print the paper-style table of saved runs (JSON files from --json)");
+  cmd->add_option(
+      "--compare", o->compare,
+      "print the paper-style table of saved runs (JSON files from --json; the baseline is the first frontier run)");
   table.add(cmd, [o] { return o->compare.empty() ? run_eval(*o) : run_compare(*o); });
 }
 

@@ -214,7 +214,7 @@ std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
   for (const auto& [key, group] : groups) {
     const EvalRun* base = nullptr;
     for (const EvalRun* r : group) {
-      if (r->planner == "frontier") base = r;
+      if (base == nullptr && r->planner == "frontier") base = r;
     }
     if (base == nullptr) {
       throw std::runtime_error(

@@ -66,7 +66,8 @@ struct CompareRow {
   double map_accuracy = 0.0;  // mean final map accuracy over all maps of the run (EvalSummary)
 };
 
-// Groups runs by (map set, target). In each group the baseline is the run whose planner is "frontier";
+// Groups runs by (map set, target). In each group the baseline is the first run (in the order given) whose
+// planner is "frontier", so another frontier run (other settings) is compared against it;
 // reductions are computed over the maps on which every run of the group succeeded, as in the paper.
 // Throws std::runtime_error when a group has no frontier run or runs disagree on the map list.
 [[nodiscard]] std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs);

@@ -62,6 +62,20 @@ TEST(EvalResults, CompareUsesMapsWhereEveryPlannerSucceeded) {
   EXPECT_NE(format_compare_table(rows).find("37.50% (12.50%)"), std::string::npos);
 }
 
+// A second frontier run (another lambda, say) is a row measured against the first, which is the baseline.
+TEST(EvalResults, TheFirstFrontierRunIsTheBaseline) {
+  const EvalRun first = make_run("frontier", {{100, true}, {200, true}});
+  const EvalRun second = make_run("frontier", {{50, true}, {100, true}});
+  for (const auto& order : {std::vector<EvalRun>{first, second}, std::vector<EvalRun>{second, first}}) {
+    const auto rows = compare_runs(order);
+    ASSERT_EQ(rows.size(), 2U);
+    EXPECT_TRUE(rows[0].baseline);
+    EXPECT_FALSE(rows[1].baseline);
+    const double expected = order[0].episodes[0].steps == 100 ? 0.5 : -1.0;  // 1 - 50/100, 1 - 100/50 (and 200)
+    EXPECT_DOUBLE_EQ(rows[1].mean_reduction, expected);
+  }
+}
+
 TEST(EvalResults, CompareSaysWhenNoMapIsCompletedByEveryRun) {
   const EvalRun base = make_run("frontier", {{100, true}, {200, true}});
   const EvalRun failing = make_run("ppo", {{400, false}, {400, false}});
