@@ -11,5 +11,6 @@ add_dependencies(test_predictor_cli surveyor)
 # eval --predictor-service with the real surveyor-predictor on loopback DDS.
 surveyor_add_test(test_eval_service SOURCES eval_service_cli_test.cpp LIBS surveyor_util nlohmann_json::nlohmann_json)
 add_dependencies(test_eval_service surveyor surveyor-predictor)
-# tools/experiments/move_starts.py (needs python3, which tools/install_deps.sh installs) against the C++ map-set reader.
-surveyor_add_test(test_experiment_scripts SOURCES move_starts_script_test.cpp LIBS surveyor_maps surveyor_util ZLIB::ZLIB)
+# tools/experiments/move_starts.py (needs python3, which tools/install_deps.sh installs) against the C++ map-set reader,
+# and the arguments tools/experiments/prior_eval.sh refuses.
+surveyor_add_test(test_experiment_scripts SOURCES move_starts_script_test.cpp prior_eval_script_test.cpp LIBS surveyor_maps surveyor_util ZLIB::ZLIB)
