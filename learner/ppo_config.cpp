@@ -37,6 +37,7 @@ predict::Thresholds prediction_thresholds(predict::Thresholds checkpoint, double
 planning::FrontierConfig hint_planner_config(const PpoConfig& config) {
   planning::FrontierConfig planner;
   planner.tour_weight = config.planner_tour_weight;
+  planner.lambda = config.planner_lambda;
   return planner;
 }
 
@@ -74,8 +75,12 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("predictor_delta_obstacle", &c.predictor_delta_obstacle,
         "ppo+pred: delta_obstacle (-1 = the predictor checkpoint's)");
   t.add("predict_every_cells", &c.predict_every_cells, "ppo+pred: re-run the predictor after this many new cells");
+  t.add("predictor_use", &c.predictor_use,
+        "ppo+pred: map (plan on the synthesised map) | prior (observed map, predicted obstacles stop the goal "
+        "ranking's rays, as frontier+prior)");
   t.add("planner_tour_weight", &c.planner_tour_weight,
         "tour weight of the frontier planner that ranks goal actions, hints the prior and teaches (>= 0)");
+  t.add("planner_lambda", &c.planner_lambda, "cost weight (lambda) of that frontier planner (>= 0)");
   t.add("env_threads", &c.env_threads, "threads stepping the training envs and their hint planners");
   t.add("num_envs", &c.num_envs, "environments stepped together");
   t.add("num_steps", &c.num_steps, "rollout length per env per update");
@@ -158,8 +163,13 @@ void validate(const PpoConfig& c) {
     if (value != -1.0 && !(value >= 0.0 && value <= 1.0)) bad(field, value, "is outside [0, 1] (or -1)");
   }
   if (c.predict_every_cells < 1) bad("predict_every_cells", c.predict_every_cells, "must be >= 1");
+  if (c.predictor_use != "map" && c.predictor_use != "prior")
+    bad("predictor_use", c.predictor_use, "must be map or prior");
+  if (c.predictor_use == "prior" && c.predictor.empty()) bad("predictor_use", c.predictor_use, "needs a predictor");
   if (!(c.planner_tour_weight >= 0.0 && std::isfinite(c.planner_tour_weight)))
     bad("planner_tour_weight", c.planner_tour_weight, "must be finite and >= 0");
+  if (!(c.planner_lambda >= 0.0 && std::isfinite(c.planner_lambda)))
+    bad("planner_lambda", c.planner_lambda, "must be finite and >= 0");
   if (c.bc_epochs < 1) bad("bc_epochs", c.bc_epochs, "must be >= 1");
   if (!(c.bc_learning_rate > 0.0)) bad("bc_learning_rate", c.bc_learning_rate, "must be > 0");
   if (c.bc_dagger_rounds < 0) bad("bc_dagger_rounds", c.bc_dagger_rounds, "must be >= 0");
@@ -212,6 +222,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
               -> std::optional<std::vector<std::uint8_t>> { return predictor->synthesize(cells, width, height); },
           every, "ppo+pred");
     };
+    v.prediction_as_prior = c.predictor_use == "prior";
   }
   if (c.endgame_fraction > 0.0) {
     v.endgame.fraction = c.endgame_fraction;

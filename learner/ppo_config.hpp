@@ -50,11 +50,17 @@ struct PpoConfig {
   double predictor_delta_free = -1.0;      // δ_free of the synthesised map (-1: the predictor checkpoint's)
   double predictor_delta_obstacle = -1.0;  // δ_obstacle (-1: the predictor checkpoint's)
   int predict_every_cells = 1;             // re-run the predictor after this many newly observed cells
+  // How the predictor is used: "map", plan on the synthesised map and count its decided cells as explored
+  // (above); "prior", as frontier+prior does (rl::VecEnvConfig::prediction_as_prior): the policy sees and
+  // is judged on the observed map, and only the goals' ranking sees the predicted obstacles.
+  std::string predictor_use = "map";
   // The frontier planner the policy is built around (hint_planner_config): it ranks the goal actions, gives
   // the prior's hint and drives the demonstrations and end-game starts. It is the planner's defaults but for
-  // the tour weight, kept here so a checkpoint ranks goals as it was trained even after the planner's default
-  // changes; checkpoints older than this field were trained with 0 (learner/checkpoint.hpp).
+  // the tour weight and lambda, kept here so a checkpoint ranks goals as it was trained even after the
+  // planner's default changes; checkpoints older than the tour-weight field were trained with 0
+  // (learner/checkpoint.hpp), those older than planner_lambda with 0.3, its default.
   double planner_tour_weight = planning::FrontierConfig{}.tour_weight;
+  double planner_lambda = planning::FrontierConfig{}.lambda;
 
   int env_threads = 1;  // threads stepping the training envs (and their hint planners); results do not depend on it
   // Rollouts.
@@ -113,7 +119,8 @@ void validate(const PpoConfig& config);
                                                         double delta_obstacle);
 // The settings of the frontier planner whose move is the action prior's hint (frontier_prior) and whose goals
 // the goal action space ranks: one place, so training (vec_env_config) and evaluation (PolicyPlanner, via
-// the policy's GoalActionConfig) use the same planner: the planner's defaults with config.planner_tour_weight.
+// the policy's GoalActionConfig) use the same planner: the planner's defaults with config.planner_tour_weight
+// and config.planner_lambda.
 [[nodiscard]] planning::FrontierConfig hint_planner_config(const PpoConfig& config);
 // The policy a PPO config implies around `network`: its observation settings and action prior.
 [[nodiscard]] std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> network,

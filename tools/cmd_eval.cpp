@@ -72,8 +72,11 @@ int run_eval(const EvalOptions& o) {
   env.target_exposure = o.target;
   env.max_steps = o.max_steps;
   EvalRun run;
+  run.planner_detail = factory()->name();
   // The compare table's row label: ppo runs say how they act (greedy, sampled, with the frontier fallback).
-  run.planner = o.planner.name;
+  // A ppo+pred checkpoint trained with the predictor as a prior (predictor_use: prior) runs as ppo+prior.
+  run.planner =
+      o.planner.name == "ppo+pred" && run.planner_detail.starts_with("ppo+prior(") ? "ppo+prior" : o.planner.name;
   if (o.planner.name == "ppo" || o.planner.name == "ppo+pred") run.planner += o.planner.sample ? "-sampled" : "-greedy";
   if (o.planner.fallback_after > 0) run.planner += "+fallback";
   // frontier+pred with δs other than the checkpoint's gets its own row in the compare table.
@@ -83,7 +86,6 @@ int run_eval(const EvalOptions& o) {
   } else if (o.planner.delta_free >= 0.0 || o.planner.delta_obstacle >= 0.0) {
     run.planner += "-delta";
   }
-  run.planner_detail = factory()->name();
   run.map_set = std::filesystem::path(o.maps).filename().string();
   run.target = o.target;
   run.max_steps = o.max_steps;

@@ -97,7 +97,7 @@ void add_planner_options(CLI::App& cmd, PlannerOptions& options) {
          "planner: frontier (cost-utility), nearest, ppo (needs --checkpoint), frontier+pred (needs --predictor "
          "or --predictor-service), frontier+prior (the frontier planner on the observed map whose rays stop at "
          "predicted obstacles: needs --predictor or --predictor-service), ppo+pred (needs --checkpoint; its "
-         "predictor and δs unless given)")
+         "predictor and δs unless given, and judged on the observed map if trained with predictor_use prior)")
       ->capture_default_str();
   cmd.add_option("--predictor", options.predictor,
                  "+pred planners: map predictor checkpoint (.safetensors with its tuned deltas)");
@@ -211,6 +211,7 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
     int predict_every_cells = options.predict_every_cells;
     double delta_free = options.delta_free;
     double delta_obstacle = options.delta_obstacle;
+    bool as_prior = prior;
     if (options.name == "ppo+pred") {
       inner = policy_factory(options, config);
       const learner::PpoConfig trained = learner::load_policy_checkpoint(options.checkpoint, 1).info.config;
@@ -218,6 +219,7 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
       if (predict_every_cells == 1) predict_every_cells = trained.predict_every_cells;
       if (delta_free == -1.0) delta_free = trained.predictor_delta_free;
       if (delta_obstacle == -1.0) delta_obstacle = trained.predictor_delta_obstacle;
+      as_prior = trained.predictor_use == "prior";  // judged as it was trained: on the observed map
     }
     if (predictor.empty() && !options.predictor_service)
       throw std::invalid_argument(fmt::format(
@@ -233,15 +235,15 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
         throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", flag, value));
     }
     const predict::PredictedPlannerConfig pc{config, predict_every_cells};
-    // The planner over a source of probabilities: frontier+prior reads them for its gain estimates only, the
-    // others plan on the synthesised map.
-    const auto planner_on = [prior, pc](
+    // The planner over a source of probabilities: frontier+prior (and a policy trained with predictor_use
+    // prior) reads them for its gain estimates only, the others plan on the synthesised map.
+    const auto planner_on = [as_prior, pc](
                                 std::shared_ptr<predict::ProbabilitySource> source, const predict::Thresholds& t,
                                 const std::string& label, const std::shared_ptr<predict::PredictionUse>& counts,
                                 std::unique_ptr<planning::Planner> policy) -> std::unique_ptr<planning::Planner> {
-      if (prior) {
+      if (as_prior) {
         return std::make_unique<predict::PriorGainPlanner>(std::move(source), t, pc.frontier, pc.predict_every_cells,
-                                                           label, counts);
+                                                           label, counts, std::move(policy));
       }
       return std::make_unique<predict::PredictedPlanner>(std::move(source), t, pc, label, counts, std::move(policy));
     };

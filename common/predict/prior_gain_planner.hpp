@@ -11,9 +11,13 @@
 // MapSynthesis). Its result is therefore the frontier planner's task, measured the same way, with a better
 // guess of what each move reveals. When the source has no answer (the service is down or late) the step is
 // planned without blockers, as the plain frontier planner, and counted (unpredicted_moves).
+//
+// With an inner planner (ppo+pred of a policy trained with prediction_as_prior: a goal policy whose goals are
+// ranked by the frontier planner) that planner is given the observation and the blockers instead.
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,14 +32,16 @@ namespace surveyor::predict {
 class PriorGainPlanner final : public planning::Planner, public planning::PredictionCost {
  public:
   // `label` names the predictor in name(); `use` (optional, shared by the planners of one evaluation) gets
-  // this planner's moves and unpredicted moves. Throws std::invalid_argument for an empty synthesizer,
-  // predict_every_cells < 1 or a bad frontier config.
+  // this planner's moves and unpredicted moves; `inner` (optional) replaces the frontier planner made from
+  // `frontier`. Throws std::invalid_argument for an empty synthesizer, predict_every_cells < 1 or a bad
+  // frontier config.
   PriorGainPlanner(SynthesizedView::Synthesizer synthesizer, const planning::FrontierConfig& frontier,
-                   int predict_every_cells, std::string label, std::shared_ptr<PredictionUse> use = {});
+                   int predict_every_cells, std::string label, std::shared_ptr<PredictionUse> use = {},
+                   std::unique_ptr<planning::Planner> inner = {});
   // Probabilities from `source`, thresholded with `thresholds` (validated).
   PriorGainPlanner(std::shared_ptr<ProbabilitySource> source, const Thresholds& thresholds,
                    const planning::FrontierConfig& frontier, int predict_every_cells, std::string label,
-                   std::shared_ptr<PredictionUse> use = {});
+                   std::shared_ptr<PredictionUse> use = {}, std::unique_ptr<planning::Planner> inner = {});
 
   [[nodiscard]] std::string name() const override;
   void reset() override;
@@ -45,15 +51,15 @@ class PriorGainPlanner final : public planning::Planner, public planning::Predic
   // Moves planned without blockers because the source had no prediction, since construction.
   [[nodiscard]] std::int64_t unpredicted_moves() const { return view_.unpredicted_moves(); }
   // The blockers of the last act(): nonzero for an unknown cell predicted to be an obstacle.
-  [[nodiscard]] const std::vector<std::uint8_t>& blockers() const { return blockers_; }
+  [[nodiscard]] std::span<const std::uint8_t> blockers() const { return blockers_; }
 
  private:
   SynthesizedView view_;
-  planning::FrontierPlanner planner_;
+  std::unique_ptr<planning::Planner> planner_;
   std::string label_;
   int predict_every_cells_;
   std::shared_ptr<PredictionUse> use_;
-  std::vector<std::uint8_t> blockers_;
+  std::span<const std::uint8_t> blockers_;
 };
 
 }  // namespace surveyor::predict

@@ -95,6 +95,15 @@ const sim::KnowledgeMap& SynthesizedView::planning_map(const sim::KnowledgeMap& 
   return plan_;
 }
 
+std::span<const std::uint8_t> SynthesizedView::obstacle_blockers(const sim::KnowledgeMap& knowledge) {
+  const std::span<const std::uint8_t> synthesized = this->synthesized(knowledge);
+  const std::uint8_t* observed = knowledge.values();
+  blockers_.resize(synthesized.size());
+  for (std::size_t i = 0; i < synthesized.size(); ++i)
+    blockers_[i] = observed[i] == sim::kUnknownValue && synthesized[i] == sim::kObstacleValue ? 1 : 0;
+  return blockers_;
+}
+
 void SynthesizedView::count_move(PredictionUse* use) {
   unpredicted_moves_ += unpredicted_ ? 1 : 0;
   if (use) use->add({.moves = 1, .unpredicted_moves = unpredicted_ ? 1 : 0});

@@ -45,6 +45,10 @@ class SynthesizedView {
   // observed cell as observed. Valid until the next call or reset(). Throws std::runtime_error when the
   // synthesizer returns a map of another size.
   [[nodiscard]] std::span<const std::uint8_t> synthesized(const sim::KnowledgeMap& knowledge);
+  // The unknown cells of `knowledge` that its synthesised map decides are obstacles, nonzero, [height * width]:
+  // the view blockers of frontier+prior (planning::PlannerInput::view_blockers). Valid until the next call
+  // or reset().
+  [[nodiscard]] std::span<const std::uint8_t> obstacle_blockers(const sim::KnowledgeMap& knowledge);
   // The knowledge to plan on at `agent`: the synthesised map, except that the agent's unobserved neighbours
   // stay unknown (Safety, above). Valid until the next call.
   [[nodiscard]] const sim::KnowledgeMap& planning_map(const sim::KnowledgeMap& knowledge, Cell agent);
@@ -64,6 +68,7 @@ class SynthesizedView {
   Synthesizer synthesizer_;
   int predict_every_cells_;
   std::vector<std::uint8_t> synthesized_;
+  std::vector<std::uint8_t> blockers_;
   const std::uint8_t* cached_for_ = nullptr;  // knowledge the synthesis is of (values(), exposed_cells())
   int cached_exposed_ = -1;
   int predicted_exposed_ = -1;  // exposed_cells() at the last predictor run (-1: none, or it had no answer)

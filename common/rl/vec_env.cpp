@@ -61,6 +61,8 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
     decided_.assign(n, 0);
     exposures_.assign(n, 0.0);
     predicted_.assign(n, 0);
+  } else if (config.prediction_as_prior) {
+    throw std::invalid_argument("VecEnv: prediction_as_prior needs a prediction factory");
   }
   if (config.hint_planner) {
     for (std::size_t i = 0; i < n; ++i) hinters_.push_back(config.hint_planner());
@@ -150,20 +152,26 @@ void VecEnv::begin_episode(int i) {
   }
   throw std::runtime_error(fmt::format(
       "VecEnv: {} episode starts in a row already met the target exposure {}{}", kMaxDraws, config_.env.target_exposure,
-      views_.empty() ? " (the maps are too small for it)"
-                     : " with prediction (the predictor decides that much from the first sensor sweep: raise its "
-                       "deltas or the target)"));
+      !map_prediction() ? " (the maps are too small for it)"
+                        : " with prediction (the predictor decides that much from the first sensor sweep: raise its "
+                          "deltas or the target)"));
 }
 
 bool VecEnv::ended(std::size_t i) const { return envs_[i]->done() || (!predicted_.empty() && predicted_[i] != 0); }
 
 const sim::KnowledgeMap& VecEnv::planning_knowledge(std::size_t i) {
   const sim::MappingEnv& env = *envs_[i];
-  return views_.empty() ? env.knowledge() : views_[i]->planning_map(env.knowledge(), env.agent());
+  return !map_prediction() ? env.knowledge() : views_[i]->planning_map(env.knowledge(), env.agent());
+}
+
+planning::PlannerInput VecEnv::goal_input(std::size_t i) {
+  const sim::MappingEnv& env = *envs_[i];
+  if (!config_.prediction_as_prior) return {planning_knowledge(i), env.agent(), env.rays()};
+  return {env.knowledge(), env.agent(), env.rays(), views_[i]->obstacle_blockers(env.knowledge())};
 }
 
 sim::StepResult VecEnv::with_prediction(std::size_t i, sim::StepResult r) {
-  if (views_.empty()) return r;
+  if (!map_prediction()) return r;
   const sim::MappingEnv& env = *envs_[i];
   const planning::MapScore score = planning::score_map(env.truth(), views_[i]->synthesized(env.knowledge()));
   const double exposure = score.building_cells > 0 ? static_cast<double>(score.decided) / score.building_cells : 0.0;
@@ -239,15 +247,16 @@ void VecEnv::encode(int i, int worker) {
   const auto size = static_cast<std::size_t>(observation_size());
   const sim::MappingEnv& env = *envs_[k];
   std::span<const std::vector<int>> paths;
-  const sim::KnowledgeMap& knowledge = planning_knowledge(k);
+  const planning::PlannerInput input = goal_input(k);  // its knowledge: what env k is shown
   if (!goals_.empty()) {
     GoalActions& g = *goals_[k];
-    g.decide({knowledge, env.agent(), env.rays()});
+    g.decide(input);
     paths = g.goal_paths();
     hints_[k] = g.has_goals() ? 0 : kNoHint;
   }
-  sim::encode_observation(knowledge, env.agent(), config_.observation, std::span(observations_).subspan(k * size, size),
-                          scratch_[static_cast<std::size_t>(worker)], paths);
+  sim::encode_observation(input.knowledge, env.agent(), config_.observation,
+                          std::span(observations_).subspan(k * size, size), scratch_[static_cast<std::size_t>(worker)],
+                          paths);
 }
 
 sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
@@ -256,7 +265,7 @@ sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
   g.begin(action);
   sim::StepResult total;
   bool moved = false;
-  while (std::optional<int> move = g.next_move({planning_knowledge(i), env.agent(), env.rays()})) {
+  while (std::optional<int> move = g.next_move(goal_input(i))) {
     const sim::StepResult r = with_prediction(i, env.step(*move));
     episodes_[i].actions.push_back(static_cast<std::uint8_t>(*move));
     total.reward += r.reward;
@@ -272,7 +281,7 @@ sim::StepResult VecEnv::step_goal(std::size_t i, int action) {
     // wall) lets the episode run to its step limit as a planner's would. With prediction the synthesised map
     // may have closed a way the observation leaves open: the cost-utility planner on the observation moves.
     int move = 0;
-    if (!views_.empty()) {
+    if (map_prediction()) {
       planning::FrontierPlanner fallback(config_.goal_actions.ranking);
       move = fallback.act({env.knowledge(), env.agent(), env.rays()}).value_or(0);
     }
@@ -315,7 +324,7 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
     returns_[i] += r.reward;
     if (r.done) {
       const sim::MappingEnv& env = *envs_[i];
-      const double exposure = views_.empty() ? env.exposure() : exposures_[i];
+      const double exposure = !map_prediction() ? env.exposure() : exposures_[i];
       if (!episodes_[i].endgame)
         finished.push_back(EpisodeStats{returns_[i], env.steps(), static_cast<float>(exposure), r.success});
       begin_episode(static_cast<int>(i));

@@ -66,6 +66,10 @@ struct VecEnvConfig {
   // left on the synthesised map (a false wall closed the way), the cost-utility planner on the observed map
   // makes the move (a fresh one each time, so a replay reproduces it). Empty = off.
   std::function<std::unique_ptr<predict::SynthesizedView>()> prediction;
+  // With `prediction`: use it as frontier+prior does (predict::PriorGainPlanner) instead. The image, the
+  // moves and the exposure are the observed ones; only the goals' ranking sees the prediction, its rays
+  // stopped by the unknown cells predicted to be obstacles (planning::PlannerInput::view_blockers).
+  bool prediction_as_prior = false;
 };
 
 // What happened in one finished episode.
@@ -132,9 +136,14 @@ class VecEnv {
   sim::StepResult step_goal(std::size_t i, int action);
   void hint(int i);
   std::uint64_t next_random();
-  // The knowledge env i plans on and is shown: its observation, or with prediction the planning map.
+  // The prediction makes the synthesised map env i plans on and is judged on (not prediction_as_prior).
+  [[nodiscard]] bool map_prediction() const { return !views_.empty() && !config_.prediction_as_prior; }
+  // The knowledge env i plans on and is shown: its observation, or with map prediction the planning map.
   const sim::KnowledgeMap& planning_knowledge(std::size_t i);
-  // With prediction: `r` (a step of env i) rescored on the exposure with prediction; unchanged without.
+  // What env i's goals are ranked and walked on: the planning knowledge, and with prediction_as_prior the
+  // predicted obstacles as view blockers.
+  planning::PlannerInput goal_input(std::size_t i);
+  // With map prediction: `r` (a step of env i) rescored on the exposure with prediction; unchanged without.
   sim::StepResult with_prediction(std::size_t i, sim::StepResult r);
   // The episode of env i has ended (the simulator's end, or the target met with prediction).
   [[nodiscard]] bool ended(std::size_t i) const;

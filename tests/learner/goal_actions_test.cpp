@@ -262,5 +262,27 @@ TEST(GoalActions, ACheckpointRanksWithThePlannerItWasTrainedAround) {
   EXPECT_EQ(testing::validation_message(bad), "config field 'planner_tour_weight' = -0.5 must be finite and >= 0");
 }
 
+// The ranking planner's lambda travels the same way; a checkpoint from before the field loads with 0.3, the
+// planner's default then (and now).
+TEST(GoalActions, ACheckpointKeepsTheRankingPlannersLambda) {
+  PpoConfig c = goal_config(8, 4.0F);
+  c.planner_lambda = 0.15;
+  auto policy = make_policy(c, 1);
+  EXPECT_EQ(policy->goal_actions().ranking.lambda, 0.15);
+  const std::string path = ::testing::TempDir() + "lambda_policy.safetensors";
+  save_policy_checkpoint(path, *policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});
+  EXPECT_EQ(load_policy_checkpoint(path, 1).policy->goal_actions().ranking.lambda, 0.15);
+  models::LoadedModel<models::ActorCritic> raw = models::load_actor_critic(path, 1);
+  nlohmann::json config = nlohmann::json::parse(raw.metadata.at("ppo.config"));
+  ASSERT_EQ(config.erase("planner_lambda"), 1U);
+  raw.metadata["ppo.config"] = config.dump();
+  const std::string old_path = ::testing::TempDir() + "lambda_policy_old.safetensors";
+  models::save_model(old_path, *raw.model, nullptr, raw.metadata);
+  EXPECT_EQ(load_policy_checkpoint(old_path, 1).policy->goal_actions().ranking.lambda, 0.3);
+  PpoConfig bad = c;
+  bad.planner_lambda = -1.0;
+  EXPECT_EQ(testing::validation_message(bad), "config field 'planner_lambda' = -1 must be finite and >= 0");
+}
+
 }  // namespace
 }  // namespace surveyor::learner

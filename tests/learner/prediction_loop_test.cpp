@@ -15,6 +15,7 @@
 #include "common/planning/episode.hpp"
 #include "common/planning/frontier_planner.hpp"
 #include "common/predict/predicted_planner.hpp"
+#include "common/predict/prior_gain_planner.hpp"
 #include "common/predict/synthesized_view.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/policy_planner.hpp"
@@ -96,6 +97,57 @@ TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAg
 
   rl::VecEnvConfig v = with_oracle(c, 1, map, 3);
   v.random_start = false;
+  rl::VecEnv envs(v, maps);
+  std::vector<int> actions{0};
+  std::vector<float> rewards(1), dones(1);
+  std::vector<rl::EpisodeStats> finished;
+  std::vector<std::uint8_t> moves;
+  while (finished.empty()) {
+    envs.step(actions, rewards, dones, finished);
+    if (dones[0] == 0.0F) moves = envs.snapshot().envs[0].actions;
+  }
+  EXPECT_EQ(finished[0].length, a.steps);
+  EXPECT_TRUE(finished[0].success);
+  EXPECT_FLOAT_EQ(finished[0].final_exposure, static_cast<float>(a.final_exposure));
+  std::vector<Cell> path{map.start};
+  for (const std::uint8_t m : moves) path.push_back(move_target(path.back(), m));
+  ASSERT_LE(path.size(), a.path.size());
+  EXPECT_TRUE(std::equal(path.begin(), path.end(), a.path.begin()));
+}
+
+// predictor_use prior (frontier+prior's use of the predictor): the untrained greedy goal policy with the
+// prior, wrapped as the evaluation wraps it (predict::PriorGainPlanner), plans as frontier+prior does, on the
+// observed map, and the training env with prediction_as_prior moves through the same episode, judged on the
+// observed exposure.
+TEST(PredictionInTheLoop, AsAPriorUntrainedPpoPlansAsFrontierPriorAndTheTrainingEnvAgrees) {
+  const Map map = d1_map();
+  const std::vector<Map> maps{map};
+  PpoConfig c = pred_config(16, 0.95);
+  c.predictor = "oracle";
+  c.predictor_use = "prior";
+  EXPECT_EQ(testing::validation_message(c), "accepted");
+  sim::EnvConfig env;
+  env.target_exposure = c.target_exposure;
+  predict::PriorGainPlanner ppo_prior(near_truth(map, 3), {}, 1, "oracle", {},
+                                      std::make_unique<PolicyPlanner>(make_policy(c, 1), PolicyPlannerOptions{}));
+  predict::PriorGainPlanner frontier_prior(near_truth(map, 3), {}, 1, "oracle", {},
+                                           std::make_unique<testing::ResetEveryMove>());
+  testing::ResetEveryMove frontier;
+  const planning::EpisodeRecord a = planning::run_episode(ppo_prior, map, env);
+  const planning::EpisodeRecord b = planning::run_episode(frontier_prior, map, env);
+  const planning::EpisodeRecord plain = planning::run_episode(frontier, map, env);
+  ASSERT_TRUE(a.success);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_NE(a.path, plain.path);  // the blockers reached the policy's goal ranking
+  EXPECT_FALSE(a.prediction);
+  EXPECT_DOUBLE_EQ(a.final_exposure, a.final_observed_exposure);
+  EXPECT_GT(a.predictions, 0);
+  EXPECT_EQ(a.collisions, 0);
+  EXPECT_EQ(ppo_prior.name().rfind("ppo+prior(ppo (greedy)", 0), 0U) << ppo_prior.name();
+
+  rl::VecEnvConfig v = with_oracle(c, 1, map, 3);
+  v.random_start = false;
+  EXPECT_TRUE(v.prediction_as_prior);  // vec_env_config's reading of predictor_use
   rl::VecEnv envs(v, maps);
   std::vector<int> actions{0};
   std::vector<float> rewards(1), dones(1);
@@ -211,6 +263,13 @@ TEST(PredictionInTheLoop, SettingsThatDoNotFitAreRefusedWithTheirNames) {
   PpoConfig every = c;
   every.predict_every_cells = 0;
   EXPECT_NE(testing::validation_message(every).find("'predict_every_cells' = 0 must be >= 1"), std::string::npos);
+  PpoConfig use = c;
+  use.predictor_use = "blockers";
+  EXPECT_NE(testing::validation_message(use).find("'predictor_use' = blockers must be map or prior"), std::string::npos)
+      << testing::validation_message(use);
+  use.predictor_use = "prior";
+  use.predictor.clear();
+  EXPECT_NE(testing::validation_message(use).find("'predictor_use' = prior needs a predictor"), std::string::npos);
 
   const Map map = d1_map();
   const std::vector<Map> maps{map};
@@ -232,6 +291,12 @@ TEST(PredictionInTheLoop, SettingsThatDoNotFitAreRefusedWithTheirNames) {
   EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
               rl::VecEnv envs(no_view, maps);
             }).find("the prediction factory made no view"),
+            std::string::npos);
+  rl::VecEnvConfig prior_alone = vec_env_config(pred_config(8, 0.98), 1, 1);
+  prior_alone.prediction_as_prior = true;
+  EXPECT_NE(testing::error_of<std::invalid_argument>([&] {
+              rl::VecEnv envs(prior_alone, maps);
+            }).find("prediction_as_prior needs a prediction factory"),
             std::string::npos);
   rl::VecEnvConfig endgame_view = with_oracle(pred_config(8, 0.98), 1, map, 2);
   endgame_view.endgame.fraction = 0.5;

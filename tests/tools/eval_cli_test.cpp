@@ -2,6 +2,7 @@
 // bad input exits 1 with a message naming the file or the option.
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -187,18 +188,26 @@ TEST(EvalCli, FrontierPlusPriorIsJudgedOnTheObservedMap) {
 
 // ppo+pred: a policy trained with the predictor in the loop carries the predictor and its δs, so
 // `eval --planner ppo+pred --checkpoint` needs no other flag.
+// A 32-decision goal policy trained with the shipped predictor in the loop on `set` at 85% (`extra`: more
+// flags); returns the train command's result and the checkpoint's path.
+std::pair<testing::CliResult, std::string> train_with_predictor(const TempDir& dir, const std::string& set,
+                                                                const std::string& extra = "") {
+  const std::string run = dir.file("run").string();
+  const testing::CliResult r = run_surveyor(
+      dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run +
+               " --num_envs=2 --num_steps=8 --num_minibatches=2 --update_epochs=1 --obs_window=64"
+               " --obs_output=64 --total_env_steps=32 --threads=1 --goal_max_moves=8"
+               " --frontier_prior=5 --predictor=" +
+               shipped_predictor() + " --predictor_delta_free=0.9 --predictor_delta_obstacle=0.85" + extra);
+  return {r, run + "/checkpoints/latest.safetensors"};
+}
+
 TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAlone) {
   TempDir dir;
   const std::string set = dir.file("d1.maps").string();
   ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 1000 --out " + set).exit_code, 0);
-  const std::string run = dir.file("run").string();
-  auto r = run_surveyor(dir, "train --local --maps " + set + " --target 0.85 --run-dir " + run +
-                                 " --num_envs=2 --num_steps=8 --num_minibatches=2 --update_epochs=1 --obs_window=64"
-                                 " --obs_output=64 --total_env_steps=32 --threads=1 --goal_max_moves=8"
-                                 " --frontier_prior=5 --predictor=" +
-                                 shipped_predictor() + " --predictor_delta_free=0.9 --predictor_delta_obstacle=0.85");
+  auto [r, ckpt] = train_with_predictor(dir, set);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string ckpt = run + "/checkpoints/latest.safetensors";
   const std::string out = dir.file("ppo_pred.json").string();
   r = run_surveyor(dir, "eval --maps " + set + " --planner ppo+pred --checkpoint " + ckpt +
                             " --target 0.85 --threads 1 --json " + out);
@@ -226,6 +235,35 @@ TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAl
                      "apply to --planner ppo and ppo+pred");
   expect_cli_failure(dir, "train --local --maps " + set + " --predictor=" + shipped_predictor(),
                      "'predictor' = " + shipped_predictor() + " needs goal actions");
+}
+
+// predictor_use prior: the policy was trained on the observed map with the predictor stopping its goal
+// ranking's rays (frontier+prior's use), so eval judges it on the observed map, as ppo+prior.
+TEST(TrainCli, APolicyTrainedWithThePredictorAsAPriorIsJudgedOnTheObservedMap) {
+  TempDir dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 2 --seed 1000 --out " + set).exit_code, 0);
+  auto [r, ckpt] = train_with_predictor(dir, set, " --predictor_use=prior");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string out = dir.file("ppo_prior.json").string();
+  r = run_surveyor(dir, "eval --maps " + set + " --planner ppo+pred --checkpoint " + ckpt +
+                            " --target 0.85 --threads 1 --json " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ppo+prior(ppo (greedy)"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j.at("planner").get<std::string>(), "ppo+prior-greedy");
+  EXPECT_FALSE(j.at("summary").at("prediction").get<bool>());
+  for (const auto& e : j.at("episodes")) {
+    EXPECT_EQ(e.at("collisions").get<int>(), 0);
+    EXPECT_DOUBLE_EQ(e.at("final_exposure").get<double>(), e.at("final_observed_exposure").get<double>());
+    EXPECT_GT(e.at("predictions").get<int>(), 0);
+  }
+  expect_cli_failure(
+      dir,
+      "train --local --maps " + set + " --goal_max_moves=8 --predictor_use=blockers --predictor=" + shipped_predictor(),
+      "'predictor_use' = blockers must be map or prior");
+  expect_cli_failure(dir, "train --local --maps " + set + " --predictor_use=prior",
+                     "'predictor_use' = prior needs a predictor");
 }
 
 // The shipped ppo+pred policies load and plan from the repository root with no flag but the checkpoint (they

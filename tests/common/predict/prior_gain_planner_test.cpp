@@ -74,7 +74,7 @@ TEST(PriorGainPlanner, BlocksAtPredictedObstaclesAndCountsOnlyWhatIsObserved) {
   env.reset(map);
   planner.reset();
   ASSERT_TRUE(planner.act({env.knowledge(), env.agent(), env.rays()}).has_value());
-  const std::vector<std::uint8_t>& blockers = planner.blockers();
+  const std::span<const std::uint8_t> blockers = planner.blockers();
   ASSERT_EQ(blockers.size(), map.obstacle.size());
   int blocked = 0;
   for (std::size_t i = 0; i < blockers.size(); ++i) {
