@@ -72,12 +72,33 @@ rl::VecEnvConfig with_oracle(const PpoConfig& c, int num_envs, const Map& truth,
 
 Map d1_map() { return maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps[0]; }
 
+// The training env of `v` on `map` alone, from the map's start, always taking action 0 ("follow the planner"),
+// moves through `episode` (a planner's on the same map): the same length, success, final exposure and path.
+void expect_action_zero_walks(const rl::VecEnvConfig& v, const Map& map, const planning::EpisodeRecord& episode) {
+  const std::vector<Map> maps{map};
+  rl::VecEnv envs(v, maps);
+  std::vector<int> actions{0};
+  std::vector<float> rewards(1), dones(1);
+  std::vector<rl::EpisodeStats> finished;
+  std::vector<std::uint8_t> moves;
+  while (finished.empty()) {
+    envs.step(actions, rewards, dones, finished);
+    if (dones[0] == 0.0F) moves = envs.snapshot().envs[0].actions;
+  }
+  EXPECT_EQ(finished[0].length, episode.steps);
+  EXPECT_TRUE(finished[0].success);
+  EXPECT_FLOAT_EQ(finished[0].final_exposure, static_cast<float>(episode.final_exposure));
+  std::vector<Cell> path{map.start};
+  for (const std::uint8_t m : moves) path.push_back(move_target(path.back(), m));
+  ASSERT_LE(path.size(), episode.path.size());
+  EXPECT_TRUE(std::equal(path.begin(), path.end(), episode.path.begin()));
+}
+
 // Untrained, greedy and with the prior, a goal policy is the frontier planner re-planning every move (the
 // goal-actions test); on the synthesised map the same holds for ppo+pred against frontier+pred, and the
 // training env, always taking action 0 from the map's start, moves through the same episode.
 TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAgrees) {
   const Map map = d1_map();
-  const std::vector<Map> maps{map};
   const PpoConfig c = pred_config(16, 0.95);
   sim::EnvConfig env;
   env.target_exposure = c.target_exposure;
@@ -97,22 +118,7 @@ TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAg
 
   rl::VecEnvConfig v = with_oracle(c, 1, map, 3);
   v.random_start = false;
-  rl::VecEnv envs(v, maps);
-  std::vector<int> actions{0};
-  std::vector<float> rewards(1), dones(1);
-  std::vector<rl::EpisodeStats> finished;
-  std::vector<std::uint8_t> moves;
-  while (finished.empty()) {
-    envs.step(actions, rewards, dones, finished);
-    if (dones[0] == 0.0F) moves = envs.snapshot().envs[0].actions;
-  }
-  EXPECT_EQ(finished[0].length, a.steps);
-  EXPECT_TRUE(finished[0].success);
-  EXPECT_FLOAT_EQ(finished[0].final_exposure, static_cast<float>(a.final_exposure));
-  std::vector<Cell> path{map.start};
-  for (const std::uint8_t m : moves) path.push_back(move_target(path.back(), m));
-  ASSERT_LE(path.size(), a.path.size());
-  EXPECT_TRUE(std::equal(path.begin(), path.end(), a.path.begin()));
+  expect_action_zero_walks(v, map, a);
 }
 
 // predictor_use prior (frontier+prior's use of the predictor): the untrained greedy goal policy with the
@@ -121,7 +127,6 @@ TEST(PredictionInTheLoop, UntrainedPpoPredPlansAsFrontierPredAndTheTrainingEnvAg
 // observed exposure.
 TEST(PredictionInTheLoop, AsAPriorUntrainedPpoPlansAsFrontierPriorAndTheTrainingEnvAgrees) {
   const Map map = d1_map();
-  const std::vector<Map> maps{map};
   PpoConfig c = pred_config(16, 0.95);
   c.predictor = "oracle";
   c.predictor_use = "prior";
@@ -148,22 +153,7 @@ TEST(PredictionInTheLoop, AsAPriorUntrainedPpoPlansAsFrontierPriorAndTheTraining
   rl::VecEnvConfig v = with_oracle(c, 1, map, 3);
   v.random_start = false;
   EXPECT_TRUE(v.prediction_as_prior);  // vec_env_config's reading of predictor_use
-  rl::VecEnv envs(v, maps);
-  std::vector<int> actions{0};
-  std::vector<float> rewards(1), dones(1);
-  std::vector<rl::EpisodeStats> finished;
-  std::vector<std::uint8_t> moves;
-  while (finished.empty()) {
-    envs.step(actions, rewards, dones, finished);
-    if (dones[0] == 0.0F) moves = envs.snapshot().envs[0].actions;
-  }
-  EXPECT_EQ(finished[0].length, a.steps);
-  EXPECT_TRUE(finished[0].success);
-  EXPECT_FLOAT_EQ(finished[0].final_exposure, static_cast<float>(a.final_exposure));
-  std::vector<Cell> path{map.start};
-  for (const std::uint8_t m : moves) path.push_back(move_target(path.back(), m));
-  ASSERT_LE(path.size(), a.path.size());
-  EXPECT_TRUE(std::equal(path.begin(), path.end(), a.path.begin()));
+  expect_action_zero_walks(v, map, a);
 }
 
 // A decision's reward is the paper's reward per move, taken on the exposure with prediction: n_new is the
