@@ -19,7 +19,6 @@
 #include <optional>
 #include <span>
 #include <string>
-#include <vector>
 
 #include "common/planning/episode.hpp"
 #include "common/planning/frontier_planner.hpp"
