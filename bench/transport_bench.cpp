@@ -334,6 +334,7 @@ wire::TrajectoryChunk make_chunk(const Args& a) {
   c.values.assign(n, 0.5F);
   c.rewards.assign(n, -1.0F);
   c.dones.assign(n, 0);
+  c.moves.assign(n, 1);
   c.bootstrap_values.assign(a.envs, 0.0F);
   return c;
 }
@@ -421,6 +422,7 @@ wire::TrajectoryChunk flood_chunk(const learner::RunConfig& rc, std::mt19937& rn
   for (auto& r : c.rewards) r = static_cast<float>(rng() % 100) * 1e-3F;
   c.dones.resize(n);
   for (auto& d : c.dones) d = rng() % 200 == 0 ? 1 : 0;
+  c.moves.assign(n, 1);
   c.bootstrap_values.assign(c.num_envs, 0.1F);
   return c;
 }

@@ -70,7 +70,8 @@ void chunk(std::span<const std::uint8_t> cdr, bool big_endian) {
     }
   }
   const std::size_t last = c.transitions() - 1;
-  if (c.actions.at(last) >= kNumActions || c.dones.at(last) > 1) fuzz::fuzz_fail("accepted chunk has bad values");
+  if (c.actions.at(last) >= kNumActions || c.dones.at(last) > 1 || c.moves.at(last) == 0)
+    fuzz::fuzz_fail("accepted chunk has bad values");
   (void)c.log_probs.at(last);
   (void)c.values.at(last);
   (void)c.rewards.at(last);

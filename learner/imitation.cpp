@@ -165,7 +165,7 @@ Demonstrations collect_demonstrations(const PpoConfig& config, const std::vector
   const std::vector<float> zeros(d.actions.size(), 0.0F), zero_bootstrap(un, 0.0F);
   std::vector<float> advantages(d.actions.size());
   d.returns.resize(d.actions.size());
-  rl::compute_gae(rewards, zeros, dones, zero_bootstrap, steps, n, rl::GaeParams{config.gamma, 1.0F}, advantages,
+  rl::compute_gae(rewards, zeros, dones, {}, zero_bootstrap, steps, n, rl::GaeParams{config.gamma, 1.0F}, advantages,
                   d.returns);
   return d;
 }

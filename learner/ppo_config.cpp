@@ -88,7 +88,7 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("seed", &c.seed, "seed of weights, sampling and env choice");
   t.add("learning_rate", &c.learning_rate, "Adam step size");
   t.add("anneal_lr", &c.anneal_lr, "anneal the learning rate linearly to 0");
-  t.add("gamma", &c.gamma, "discount factor");
+  t.add("gamma", &c.gamma, "discount factor per move (a goal decision of k moves: gamma^k)");
   t.add("gae_lambda", &c.gae_lambda, "GAE lambda");
   t.add("num_minibatches", &c.num_minibatches, "minibatches per epoch");
   t.add("update_epochs", &c.update_epochs, "epochs per rollout");

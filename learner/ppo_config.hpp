@@ -71,8 +71,8 @@ struct PpoConfig {
   // PPO.
   double learning_rate = 2.5e-4;  // Adam step size (annealed linearly to 0 when anneal_lr)
   bool anneal_lr = true;          // linear learning-rate annealing over total_env_steps
-  float gamma = 0.99F;            // discount
-  float gae_lambda = 0.95F;       // GAE lambda
+  float gamma = 0.99F;            // discount per move (a goal decision of k moves: gamma^k)
+  float gae_lambda = 0.95F;       // GAE lambda (per transition: a move, or a goal decision)
   int num_minibatches = 4;        // minibatches per epoch
   int update_epochs = 4;          // passes over each rollout
   bool norm_adv = true;           // normalise advantages per minibatch

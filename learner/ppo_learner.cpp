@@ -102,7 +102,7 @@ UpdateMetrics PpoLearner::update(std::span<const rl::RolloutChunk> chunks, std::
     const std::size_t n = c.transitions();
     scaled.resize(n);
     for (std::size_t i = 0; i < n; ++i) scaled[i] = c.rewards[i] * config_.reward_scale;
-    rl::compute_gae(scaled, c.values, c.dones, c.bootstrap_values, c.num_steps, c.num_envs,
+    rl::compute_gae(scaled, c.values, c.dones, c.moves, c.bootstrap_values, c.num_steps, c.num_envs,
                     rl::GaeParams{config_.gamma, config_.gae_lambda}, std::span(advantages_).subspan(offset, n),
                     std::span(returns_).subspan(offset, n));
     std::memcpy(observations_.data() + offset * obs_bytes, c.observations.data(), n * obs_bytes);

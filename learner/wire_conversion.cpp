@@ -38,6 +38,7 @@ void to_wire(const rl::RolloutChunk& c, int obs_side, wire::TrajectoryChunk& out
   out.dones.resize(c.dones.size());
   std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(),
                  [](float d) { return static_cast<std::uint8_t>(d != 0.0F); });
+  out.moves.assign(c.moves.begin(), c.moves.end());
   out.bootstrap_values.assign(c.bootstrap_values.begin(), c.bootstrap_values.end());
   out.episodes.resize(c.episodes.size());
   for (std::size_t i = 0; i < c.episodes.size(); ++i) {
@@ -64,6 +65,7 @@ void from_wire(const wire::TrajectoryChunk& c, rl::RolloutChunk& out) {
   std::copy(c.rewards.begin(), c.rewards.end(), out.rewards.begin());
   std::transform(c.dones.begin(), c.dones.end(), out.dones.begin(),
                  [](std::uint8_t d) { return d != 0 ? 1.0F : 0.0F; });
+  std::copy(c.moves.begin(), c.moves.end(), out.moves.begin());
   std::copy(c.bootstrap_values.begin(), c.bootstrap_values.end(), out.bootstrap_values.begin());
   out.episodes.resize(c.episodes.size());
   for (std::size_t i = 0; i < c.episodes.size(); ++i) {

@@ -13,6 +13,7 @@ void RolloutChunk::resize(int steps, int envs, int obs_size) {
   values.resize(n);
   rewards.resize(n);
   dones.resize(n);
+  moves.assign(n, 1);
   bootstrap_values.resize(static_cast<std::size_t>(envs));
   episodes.clear();
 }

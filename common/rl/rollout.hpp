@@ -23,6 +23,7 @@ struct RolloutChunk {
   std::vector<float> values;               // [T * N] V_old(s)
   std::vector<float> rewards;              // [T * N] the env's reward (unscaled)
   std::vector<float> dones;                // [T * N] 1 when the episode ended with this step
+  std::vector<std::uint16_t> moves;        // [T * N] moves the step made: 1 each with move actions (VecEnv::moves)
   std::vector<float> bootstrap_values;     // [N] V_old of the observation after the last step
   std::vector<EpisodeStats> episodes;      // episodes that finished inside the chunk
 

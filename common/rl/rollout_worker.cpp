@@ -52,6 +52,7 @@ void RolloutWorker::collect(int num_steps, std::uint64_t policy_version, Rollout
       chunk.values[base + i] = values_[i];
       chunk.rewards[base + i] = rewards_[i];
       chunk.dones[base + i] = dones_[i];
+      chunk.moves[base + i] = envs_.moves()[i];
     }
   }
   policy_->values(envs_.observations(), n, chunk.bootstrap_values);

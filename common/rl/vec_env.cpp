@@ -36,6 +36,7 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
   scratch_.assign(static_cast<std::size_t>(config.threads),
                   std::vector<std::uint8_t>(config.observation.scratch_bytes()));
   results_.resize(n);
+  moves_.assign(n, 1);
   validate_goal_action_config(config.goal_actions);
   const int goal_channels = config.goal_actions.enabled() ? kGoalActions : 0;
   if (config.observation.goal_channels != goal_channels) {
@@ -310,7 +311,13 @@ void VecEnv::step(std::span<const int> actions, std::span<float> rewards, std::s
   // thread count.
   pool_->parallel_for(static_cast<int>(n), [&](int task, int worker) {
     const auto i = static_cast<std::size_t>(task);
-    results_[i] = goals_.empty() ? envs_[i]->step(actions[i]) : step_goal(i, actions[i]);
+    if (goals_.empty()) {
+      results_[i] = envs_[i]->step(actions[i]);
+    } else {
+      const std::size_t before = episodes_[i].actions.size();
+      results_[i] = step_goal(i, actions[i]);
+      moves_[i] = static_cast<std::uint16_t>(episodes_[i].actions.size() - before);
+    }
     if (!results_[i].done) {
       encode(task, worker);
       hint(task);

@@ -105,6 +105,9 @@ class VecEnv {
   // [num_envs] the hint planner's move (0..7, or kNoHint when it has none) for each current observation;
   // empty without a hint planner.
   [[nodiscard]] std::span<const std::uint8_t> hints() const { return hints_; }
+  // [num_envs] the moves each env made in the last step(): 1 with move actions, a goal decision's moves
+  // with goal actions (what the learner discounts a transition by: gamma per move).
+  [[nodiscard]] std::span<const std::uint16_t> moves() const { return moves_; }
   [[nodiscard]] const sim::MappingEnv& env(int i) const { return *envs_[static_cast<std::size_t>(i)]; }
 
   // Steps every env with its action; writes rewards and done flags ([num_envs] each). Finished envs are
@@ -164,6 +167,7 @@ class VecEnv {
   std::vector<std::uint8_t> hints_;
   std::unique_ptr<nn::ThreadPool> pool_;
   std::vector<sim::StepResult> results_;
+  std::vector<std::uint16_t> moves_;
   std::vector<std::vector<int>> free_cells_;                             // per map, for random starts
   std::vector<std::optional<std::vector<std::uint8_t>>> teacher_moves_;  // per map, end-game starts' cache
   std::uint64_t rng_state_;

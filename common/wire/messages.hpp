@@ -57,6 +57,7 @@ struct TrajectoryChunk {
   std::vector<float> values;            // [T*N]
   std::vector<float> rewards;           // [T*N]
   std::vector<std::uint8_t> dones;      // [T*N], 1 where the episode ended after the step
+  std::vector<std::uint16_t> moves;     // [T*N], >= 1: the moves each step made (a goal decision's; 1 per move action)
   std::vector<float> bootstrap_values;  // [N], V of the state after the last step
   std::vector<EpisodeStat> episodes;    // episodes that ended inside the chunk
   friend bool operator==(const TrajectoryChunk&, const TrajectoryChunk&) = default;

@@ -130,6 +130,7 @@ dds_return_t TrajectoryTopic::encode(const Message& m, SampleVisitor visit, void
   borrow(s.values, m.values, "TrajectoryChunk.values");
   borrow(s.rewards, m.rewards, "TrajectoryChunk.rewards");
   borrow(s.dones, m.dones, "TrajectoryChunk.dones");
+  borrow(s.moves, m.moves, "TrajectoryChunk.moves");
   borrow(s.bootstrap_values, m.bootstrap_values, "TrajectoryChunk.bootstrap_values");
   borrow(s.episodes, episodes, "TrajectoryChunk.episodes");
   return visit(&s, context);
@@ -153,6 +154,7 @@ void TrajectoryTopic::decode(const void* sample, Message& out) {
   copy_out(s.values, out.values);
   copy_out(s.rewards, out.rewards);
   copy_out(s.dones, out.dones);
+  copy_out(s.moves, out.moves);
   copy_out(s.bootstrap_values, out.bootstrap_values);
   out.episodes.resize(s.episodes._length);
   for (std::size_t i = 0; i < out.episodes.size(); ++i) {

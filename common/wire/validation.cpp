@@ -48,6 +48,7 @@ Validation check_expected_dim(std::uint32_t actual, std::uint32_t expected, cons
 
 std::size_t payload_bytes(const TrajectoryChunk& c) {
   return c.observations.size() + c.actions.size() + c.hints.size() + c.dones.size() +
+         sizeof(std::uint16_t) * c.moves.size() +
          sizeof(float) * (c.log_probs.size() + c.values.size() + c.rewards.size() + c.bootstrap_values.size()) +
          sizeof(EpisodeStat) * c.episodes.size();
 }
@@ -110,6 +111,7 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
   if (auto e = check_length(c.values.size(), n, "values")) return e;
   if (auto e = check_length(c.rewards.size(), n, "rewards")) return e;
   if (auto e = check_length(c.dones.size(), n, "dones")) return e;
+  if (auto e = check_length(c.moves.size(), n, "moves")) return e;
   if (auto e = check_length(c.bootstrap_values.size(), c.num_envs, "bootstrap_values")) return e;
   for (std::size_t i = 0; i < n; ++i) {
     if (c.actions[i] >= kNumActions) {
@@ -121,6 +123,7 @@ Validation validate_chunk(const TrajectoryChunk& c, const ChunkLimits& limits) {
     if (c.dones[i] > 1) {
       return error(RejectReason::kBadValue, "dones[" + std::to_string(i) + "] is " + std::to_string(c.dones[i]));
     }
+    if (c.moves[i] == 0) return error(RejectReason::kBadValue, "moves[" + std::to_string(i) + "] is 0");
   }
   if (auto e = check_finite(c.log_probs, "log_probs")) return e;
   if (auto e = check_finite(c.values, "values")) return e;

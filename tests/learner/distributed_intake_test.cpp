@@ -50,6 +50,7 @@ TEST(WireConversion, RolloutChunkSurvivesTheWireAndIsPaletteEncoded) {
   EXPECT_EQ(back.values, c.chunk.values);
   EXPECT_EQ(back.rewards, c.chunk.rewards);
   EXPECT_EQ(back.dones, c.chunk.dones);
+  EXPECT_EQ(back.moves, c.chunk.moves);
   EXPECT_EQ(back.bootstrap_values, c.chunk.bootstrap_values);
   ASSERT_EQ(back.episodes.size(), c.chunk.episodes.size());
 }

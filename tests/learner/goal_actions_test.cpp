@@ -98,8 +98,9 @@ TEST(GoalActions, AMissingRankMeansTheBestGoal) {
   EXPECT_EQ(ga.next_move({a.knowledge(), a.agent(), a.rays()}), gb.next_move({b.knowledge(), b.agent(), b.rays()}));
 }
 
-// One step of a goal-action VecEnv is the decision's moves: the snapshot holds them, and replaying them on
-// a plain env gives the step's reward as their sum. Hints are action 0 (the planner's goal).
+// One step of a goal-action VecEnv is the decision's moves: the snapshot holds them, VecEnv::moves counts
+// them (what the learner discounts by), and replaying them on a plain env gives the step's reward as their
+// sum. Hints are action 0 (the planner's goal).
 TEST(GoalActions, AVecEnvStepIsTheDecisionsMovesWithTheirRewardsSummed) {
   const std::vector<Map> maps = d1_maps(2);
   const PpoConfig c = goal_config(6, 5.0F);
@@ -120,6 +121,7 @@ TEST(GoalActions, AVecEnvStepIsTheDecisionsMovesWithTheirRewardsSummed) {
     ASSERT_GE(e.actions.size(), 1U);
     ASSERT_LE(e.actions.size(), 6U);
     longer += e.actions.size() > 1 ? 1 : 0;
+    EXPECT_EQ(envs.moves()[i], e.actions.size()) << "env " << i;
     const Map& map = maps[static_cast<std::size_t>(e.map_index)];
     sim::MappingEnv replay(vc.env);
     replay.reset(map, Cell{e.start_cell % map.width, e.start_cell / map.width});
@@ -128,6 +130,19 @@ TEST(GoalActions, AVecEnvStepIsTheDecisionsMovesWithTheirRewardsSummed) {
     EXPECT_FLOAT_EQ(rewards[i], sum) << "env " << i;
   }
   EXPECT_GE(longer, 1);
+}
+
+// A rollout chunk of goal decisions carries each transition's moves, which the learner discounts by.
+TEST(GoalActions, ARolloutChunkCarriesTheMovesOfEachDecision) {
+  const std::vector<Map> maps = d1_maps(2);
+  const PpoConfig c = goal_config(6, 5.0F);
+  auto policy = make_policy(c, 1);
+  rl::RolloutWorker worker("w", vec_env_config(c, 3, 4), maps, *policy, 4);
+  rl::RolloutChunk chunk;
+  worker.collect(4, 0, chunk);
+  ASSERT_EQ(chunk.moves.size(), chunk.transitions());
+  EXPECT_TRUE(std::ranges::all_of(chunk.moves, [](std::uint16_t m) { return m >= 1 && m <= 6; }));
+  EXPECT_TRUE(std::ranges::any_of(chunk.moves, [](std::uint16_t m) { return m > 1; }));
 }
 
 TEST(GoalActions, RestoreAndThreadsGiveTheSameDecisions) {

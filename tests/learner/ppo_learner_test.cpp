@@ -88,6 +88,7 @@ TEST(PpoLearner, RolloutChunkShapes) {
   EXPECT_EQ(chunk.values.size(), tn);
   EXPECT_EQ(chunk.rewards.size(), tn);
   EXPECT_EQ(chunk.dones.size(), tn);
+  EXPECT_EQ(chunk.moves, std::vector<std::uint16_t>(tn, 1));  // move actions: one move per transition
   EXPECT_EQ(chunk.bootstrap_values.size(), static_cast<std::size_t>(config.num_envs));
   for (std::size_t i = 0; i < tn; ++i) {
     EXPECT_LT(chunk.actions[i], rl::kNumActions);
@@ -143,6 +144,25 @@ TEST(PpoLearner, AbandonedUpdateLeavesNoTrace) {
   EXPECT_FALSE(ma.abandoned);
   EXPECT_EQ(ma.loss.loss, mb.loss.loss);
   EXPECT_TRUE(same(policy_a->parameters().values(), policy_b->parameters().values()));
+}
+
+// The learner discounts a transition by gamma per move (rl::compute_gae): the same chunk with longer
+// transitions gives other value targets, and with gamma = 1 the moves make no difference.
+TEST(PpoLearner, DiscountsEachTransitionByItsMoves) {
+  const std::vector<Map> maps{testing::empty_room(20, 14)};
+  auto value_loss = [&](float gamma, std::uint16_t moves) {
+    PpoConfig config = small_config();
+    config.gamma = gamma;
+    auto policy = make_policy(config, 1);
+    rl::RolloutWorker worker("w", vec_env_config(config, config.num_envs, config.seed), maps, *policy, config.seed);
+    rl::RolloutChunk chunk;
+    worker.collect(config.num_steps, 0, chunk);
+    chunk.moves.assign(chunk.transitions(), moves);
+    PpoLearner learner(config, *policy, config.seed);
+    return learner.update(std::span(&chunk, 1), 1, 1).loss.v_loss;
+  };
+  EXPECT_NE(value_loss(0.9F, 1), value_loss(0.9F, 4));
+  EXPECT_EQ(value_loss(1.0F, 1), value_loss(1.0F, 4));
 }
 
 TEST(PpoLearner, RejectsChunksOfTheWrongObservationSize) {

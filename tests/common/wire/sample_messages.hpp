@@ -48,6 +48,7 @@ inline TrajectoryChunk sample_chunk(const std::string& actor, std::uint64_t seq,
     c.values.push_back(0.5F * static_cast<float>(i));
     c.rewards.push_back(i % 3 == 0 ? -1.0F : 2.5F);
     c.dones.push_back(i + 1 == n ? 1 : 0);
+    c.moves.push_back(static_cast<std::uint16_t>(1 + i % 3));
   }
   for (std::uint32_t e = 0; e < envs; ++e) c.bootstrap_values.push_back(0.25F * static_cast<float>(e));
   c.episodes = {{12.5F, 400, 0.9F, true}, {-3.0F, 17, 0.2F, false}};

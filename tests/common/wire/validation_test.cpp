@@ -44,6 +44,7 @@ TEST(ValidateChunk, RejectsWrongLengthsNamingTheField) {
   expect_reason(chunk_with([](auto& c) { c.log_probs.clear(); }), RejectReason::kWrongLength, "log_probs");
   expect_reason(chunk_with([](auto& c) { c.values.pop_back(); }), RejectReason::kWrongLength, "values");
   expect_reason(chunk_with([](auto& c) { c.dones.pop_back(); }), RejectReason::kWrongLength, "dones");
+  expect_reason(chunk_with([](auto& c) { c.moves.pop_back(); }), RejectReason::kWrongLength, "moves");
   expect_reason(chunk_with([](auto& c) { c.bootstrap_values.push_back(0); }), RejectReason::kWrongLength, "bootstrap");
   expect_reason(chunk_with([](auto& c) { c.observations.pop_back(); }), RejectReason::kWrongLength, "observations");
   // Raw encoding declared but palette-sized payload.
@@ -86,6 +87,7 @@ TEST(ValidateChunk, HintsMatchTheRunsPrior) {
 
 TEST(ValidateChunk, RejectsOutOfRangeValues) {
   expect_reason(chunk_with([](auto& c) { c.dones[0] = 2; }), RejectReason::kBadValue, "dones[0]");
+  expect_reason(chunk_with([](auto& c) { c.moves[1] = 0; }), RejectReason::kBadValue, "moves[1] is 0");
   expect_reason(chunk_with([](auto& c) { c.log_probs[0] = 0.5F; }), RejectReason::kBadValue, "log_probs[0]");
   expect_reason(chunk_with([](auto& c) { c.episodes[1].final_exposure = 1.5F; }), RejectReason::kBadValue,
                 "final_exposure");
