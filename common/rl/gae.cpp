@@ -25,7 +25,8 @@ void compute_gae(std::span<const float> rewards, std::span<const float> values, 
     for (int t = num_steps - 1; t >= 0; --t) {
       const auto i = static_cast<std::size_t>(t) * static_cast<std::size_t>(num_envs) + static_cast<std::size_t>(n);
       const float not_done = 1.0F - dones[i];
-      const float discount = moves.empty() || moves[i] == 1 ? params.gamma : std::pow(params.gamma, moves[i]);
+      const float discount =
+          moves.empty() || moves[i] == 1 ? params.gamma : std::pow(params.gamma, static_cast<float>(moves[i]));
       const float delta = rewards[i] + discount * next_value * not_done - values[i];
       next_advantage = delta + discount * params.lambda * not_done * next_advantage;
       advantages[i] = next_advantage;
