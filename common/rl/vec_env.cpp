@@ -59,9 +59,11 @@ VecEnv::VecEnv(const VecEnvConfig& config, const std::vector<Map>& maps)
       views_.push_back(config.prediction());
       if (!views_.back()) throw std::invalid_argument("VecEnv: the prediction factory made no view");
     }
-    decided_.assign(n, 0);
-    exposures_.assign(n, 0.0);
-    predicted_.assign(n, 0);
+    if (!config.prediction_as_prior) {  // the exposure with prediction is kept with map prediction only
+      decided_.assign(n, 0);
+      exposures_.assign(n, 0.0);
+      predicted_.assign(n, 0);
+    }
   } else if (config.prediction_as_prior) {
     throw std::invalid_argument("VecEnv: prediction_as_prior needs a prediction factory");
   }
@@ -236,8 +238,10 @@ void VecEnv::start_episode(int i, std::size_t map_index, int start_cell) {
   if (!hinters_.empty()) hinters_[k]->reset();
   if (!views_.empty()) {
     views_[k]->reset();
-    decided_[k] = 0;
-    (void)with_prediction(k, first);
+    if (map_prediction()) {
+      decided_[k] = 0;
+      (void)with_prediction(k, first);
+    }
   }
   returns_[k] = 0.0F;
   episodes_[k] = EnvSnapshot{static_cast<int>(map_index), start_cell, {}};

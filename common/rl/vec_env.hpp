@@ -161,9 +161,9 @@ class VecEnv {
   std::vector<std::unique_ptr<planning::Planner>> hinters_;
   std::vector<std::unique_ptr<GoalActions>> goals_;               // per env, with goal actions
   std::vector<std::unique_ptr<predict::SynthesizedView>> views_;  // per env, with prediction
-  std::vector<int> decided_;       // per env, with prediction: decided building cells of the synthesised map
-  std::vector<double> exposures_;  // per env, with prediction: the exposure with prediction
-  std::vector<char> predicted_;    // per env, with prediction: the exposure with prediction met the target
+  std::vector<int> decided_;       // per env, with map prediction: decided building cells of the synthesised map
+  std::vector<double> exposures_;  // per env, with map prediction: the exposure with prediction
+  std::vector<char> predicted_;    // per env, with map prediction: the exposure with prediction met the target
   std::vector<std::uint8_t> hints_;
   std::unique_ptr<nn::ThreadPool> pool_;
   std::vector<sim::StepResult> results_;
