@@ -32,6 +32,16 @@ PpoConfig goal_config(int max_moves, float prior) {
 
 std::vector<Map> d1_maps(int n) { return maps::generate_map_set(maps::MapKind::kD1, n, 100).maps; }
 
+// Saves the checkpoint at `path` as `old_path` with `field` taken out of its ppo.config, as the checkpoints
+// written before the field was.
+void save_without_config_field(const std::string& path, const std::string& field, const std::string& old_path) {
+  models::LoadedModel<models::ActorCritic> raw = models::load_actor_critic(path, 1);
+  nlohmann::json config = nlohmann::json::parse(raw.metadata.at("ppo.config"));
+  ASSERT_EQ(config.erase(field), 1U);
+  raw.metadata["ppo.config"] = config.dump();
+  models::save_model(old_path, *raw.model, nullptr, raw.metadata);
+}
+
 TEST(GoalActions, ADecisionWalksToTheChosenGoalWithinMaxMoves) {
   const Map map = d1_maps(1)[0];
   sim::EnvConfig ec;
@@ -262,12 +272,8 @@ TEST(GoalActions, ACheckpointRanksWithThePlannerItWasTrainedAround) {
   EXPECT_EQ(hint_planner_config(loaded.info.config).lookahead_top_k, planning::FrontierConfig{}.lookahead_top_k);
 
   // The same file with the field taken out of its ppo.config, as the checkpoints written before it.
-  models::LoadedModel<models::ActorCritic> raw = models::load_actor_critic(path, 1);
-  nlohmann::json config = nlohmann::json::parse(raw.metadata.at("ppo.config"));
-  ASSERT_EQ(config.erase("planner_tour_weight"), 1U);
-  raw.metadata["ppo.config"] = config.dump();
   const std::string old_path = ::testing::TempDir() + "ranking_policy_old.safetensors";
-  models::save_model(old_path, *raw.model, nullptr, raw.metadata);
+  ASSERT_NO_FATAL_FAILURE(save_without_config_field(path, "planner_tour_weight", old_path));
   const LoadedPolicy old = load_policy_checkpoint(old_path, 1);
   EXPECT_EQ(old.info.config.planner_tour_weight, 0.0);
   EXPECT_EQ(old.policy->goal_actions().ranking.tour_weight, 0.0);
@@ -287,12 +293,8 @@ TEST(GoalActions, ACheckpointKeepsTheRankingPlannersLambda) {
   const std::string path = ::testing::TempDir() + "lambda_policy.safetensors";
   save_policy_checkpoint(path, *policy, nullptr, PolicyCheckpoint{c, {}, "test", {}});
   EXPECT_EQ(load_policy_checkpoint(path, 1).policy->goal_actions().ranking.lambda, 0.15);
-  models::LoadedModel<models::ActorCritic> raw = models::load_actor_critic(path, 1);
-  nlohmann::json config = nlohmann::json::parse(raw.metadata.at("ppo.config"));
-  ASSERT_EQ(config.erase("planner_lambda"), 1U);
-  raw.metadata["ppo.config"] = config.dump();
   const std::string old_path = ::testing::TempDir() + "lambda_policy_old.safetensors";
-  models::save_model(old_path, *raw.model, nullptr, raw.metadata);
+  ASSERT_NO_FATAL_FAILURE(save_without_config_field(path, "planner_lambda", old_path));
   EXPECT_EQ(load_policy_checkpoint(old_path, 1).policy->goal_actions().ranking.lambda, 0.3);
   PpoConfig bad = c;
   bad.planner_lambda = -1.0;
