@@ -1,9 +1,11 @@
 #include "common/rl/gae.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cstdint>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/error_of.hpp"
 
 namespace surveyor::rl {
 namespace {
@@ -68,8 +70,10 @@ TEST(Gae, DiscountsADecisionByGammaPerMove) {
 TEST(Gae, RejectsMismatchedSizes) {
   std::vector<float> a(3), b(3);
   EXPECT_THROW(compute_gae(a, a, a, {}, std::vector<float>(2), 3, 1, GaeParams{}, a, b), std::invalid_argument);
-  EXPECT_THROW(compute_gae(a, a, a, std::vector<std::uint16_t>(2, 1), std::vector<float>(1), 3, 1, GaeParams{}, a, b),
-               std::invalid_argument);
+  EXPECT_EQ(testing::error_of<std::invalid_argument>([&] {
+              compute_gae(a, a, a, std::vector<std::uint16_t>(2, 1), std::vector<float>(1), 3, 1, GaeParams{}, a, b);
+            }),
+            "compute_gae: spans do not match T=3 x N=1");
 }
 
 TEST(Gae, RejectsATransitionOfNoMoves) {
