@@ -81,8 +81,7 @@ constexpr std::size_t kMaxViewCells = std::size_t{1} << 20;
 }  // namespace
 
 FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config), lambda_(config.lambda) {
-  if (!(config.lambda >= 0.0))
-    throw std::invalid_argument(fmt::format("frontier: lambda {} must be >= 0", config.lambda));
+  set_cost_weights(config.lambda, config.end_lambda);
   if (config.path_gain_top_k < 0)
     throw std::invalid_argument(fmt::format("frontier: path_gain_top_k {} must be >= 0", config.path_gain_top_k));
   if (config.tour_cluster_size < 0)
@@ -121,8 +120,6 @@ FrontierPlanner::FrontierPlanner(const FrontierConfig& config) : config_(config)
   if (config.tour_weight_min_cells < 1)
     throw std::invalid_argument(
         fmt::format("frontier: tour_weight_min_cells {} must be >= 1", config.tour_weight_min_cells));
-  if (std::isnan(config.end_lambda))
-    throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
 }
 
 std::string FrontierPlanner::name() const {
@@ -701,6 +698,14 @@ std::int64_t FrontierPlanner::tour_to_go(int goal) {
     return edge_[static_cast<std::size_t>(left[static_cast<std::size_t>(a)] * n + left[static_cast<std::size_t>(b)])];
   };
   return open_tour(static_cast<int>(left.size()), cost, stop_order_);
+}
+
+void FrontierPlanner::set_cost_weights(double lambda, double end_lambda) {
+  if (!(lambda >= 0.0)) throw std::invalid_argument(fmt::format("frontier: lambda {} must be >= 0", lambda));
+  if (std::isnan(end_lambda))
+    throw std::invalid_argument("frontier: end_lambda is NaN (negative turns the end game off)");
+  config_.lambda = lambda;
+  config_.end_lambda = end_lambda;
 }
 
 std::vector<int> FrontierPlanner::ranked_goals(const PlannerInput& input, int count) {

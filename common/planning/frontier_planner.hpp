@@ -159,6 +159,13 @@ class FrontierPlanner final : public Planner {
   // `count` cells. The ranking forgets the previous goal first (reset()), so it depends on the state alone
   // (the goal action space replays episodes and must rank the same). Empty when nothing is reachable.
   [[nodiscard]] std::vector<int> ranked_goals(const PlannerInput& input, int count);
+  // Replaces the cost weights (config lambda and end_lambda; throws std::invalid_argument for a lambda that
+  // is not >= 0 or a NaN end_lambda). Nothing the planner keeps between steps (the view cache, the tour
+  // weight's stops) depends on them, so one planner ranks under several lambdas (the planner actions,
+  // common/rl/goal_actions.hpp) at the cost of the scoring alone, and ranks as a planner built with them.
+  void set_cost_weights(double lambda, double end_lambda);
+  [[nodiscard]] double lambda() const { return config_.lambda; }
+  [[nodiscard]] double end_lambda() const { return config_.end_lambda; }
 
  private:
   [[nodiscard]] double score(double utility, int cost) const;

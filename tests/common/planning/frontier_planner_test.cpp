@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -16,6 +17,21 @@
 
 namespace surveyor::planning {
 namespace {
+
+// A fresh episode at a 98% target on the first d1 map of a generator seed (100, 101: tuning seeds).
+struct D1Episode {
+  explicit D1Episode(std::uint64_t seed)
+      : map(maps::generate_map_set(maps::MapKind::kD1, 1, seed).maps.front()), env(config()) {
+    env.reset(map);
+  }
+  static sim::EnvConfig config() {
+    sim::EnvConfig c;
+    c.target_exposure = 0.98;
+    return c;
+  }
+  Map map;
+  sim::MappingEnv env;
+};
 
 // A building of 3 x 3 rooms separated by 1-cell walls with a 2-cell door in each internal wall, with
 // door positions drawn from `seed`.
@@ -556,11 +572,9 @@ TEST(FrontierPlanner, ViewBlockersStopTheRaysAfterCountingTheBlockingCell) {
 // Along an episode planned with blockers that change as the knowledge does, the view cache still counts what a
 // fresh planner counts with the same blockers.
 TEST(FrontierPlanner, TheViewCacheFollowsChangingViewBlockers) {
-  const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps.front();
-  sim::EnvConfig c;
-  c.target_exposure = 0.98;
-  sim::MappingEnv env(c);
-  env.reset(map);
+  D1Episode episode(100);
+  const Map& map = episode.map;
+  sim::MappingEnv& env = episode.env;
   FrontierPlanner planner(FrontierConfig{});
   std::vector<std::uint8_t> blockers(map.obstacle.size(), 0);
   const int w = map.width;
@@ -594,11 +608,9 @@ TEST(FrontierPlanner, TheViewCacheFollowsChangingViewBlockers) {
 // cell; and when the knowledge does more than refine (here a known free cell turns obstacle, as a
 // re-synthesised frontier+pred map can), it drops the cache instead of counting past the new obstacle.
 TEST(FrontierPlanner, TheViewCacheCountsAsAFreshCastAtEveryState) {
-  const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, 100).maps.front();
-  sim::EnvConfig c;
-  c.target_exposure = 0.98;
-  sim::MappingEnv env(c);
-  env.reset(map);
+  D1Episode episode(100);
+  const Map& map = episode.map;
+  sim::MappingEnv& env = episode.env;
   FrontierPlanner planner(FrontierConfig{});
   auto expect_fresh_counts = [&](const sim::KnowledgeMap& k, const std::string& where) {
     const PlannerInput in{k, env.agent(), env.rays()};
@@ -651,11 +663,8 @@ TEST(FrontierPlanner, TheViewCacheCountsAsAFreshCastAtEveryState) {
 TEST(FrontierPlanner, KeptTourStopsDecideAsAFreshPlanner) {
   ASSERT_GT(FrontierConfig{}.tour_weight, 0.0);
   for (const std::uint64_t seed : {100U, 101U}) {
-    const Map map = maps::generate_map_set(maps::MapKind::kD1, 1, seed).maps.front();
-    sim::EnvConfig c;
-    c.target_exposure = 0.98;
-    sim::MappingEnv env(c);
-    env.reset(map);
+    D1Episode episode(seed);
+    sim::MappingEnv& env = episode.env;
     FrontierPlanner kept(FrontierConfig{});
     int steps = 0;
     int idle_steps = 0;  // steps on which `kept` may reuse its stops
@@ -673,6 +682,41 @@ TEST(FrontierPlanner, KeptTourStopsDecideAsAFreshPlanner) {
     }
     EXPECT_GT(idle_steps, 20) << "seed " << seed;
   }
+}
+
+// One planner switched between cost weights (the planner actions rank under eight lambdas with one planner
+// and its view cache) ranks at every state as a planner built with those weights; the weights are checked as
+// the constructor checks them.
+TEST(FrontierPlanner, SwitchedCostWeightsRankAsAPlannerBuiltWithThem) {
+  D1Episode episode(100);
+  sim::MappingEnv& env = episode.env;
+  const std::array<std::pair<double, double>, 3> weights{{{0.3, 0.1}, {0.05, -1.0}, {1.0, -1.0}}};
+  FrontierPlanner switched(FrontierConfig{});
+  FrontierPlanner driver(FrontierConfig{});
+  int differing = 0;  // states where the weights rank differently (else the test could not fail)
+  for (int t = 0; t < 300 && !env.done(); ++t) {
+    const PlannerInput in{env.knowledge(), env.agent(), env.rays()};
+    std::vector<std::vector<int>> rankings;
+    for (const auto& [lambda, end_lambda] : weights) {
+      switched.set_cost_weights(lambda, end_lambda);
+      FrontierConfig built;
+      built.lambda = lambda;
+      built.end_lambda = end_lambda;
+      FrontierPlanner fresh(built);
+      rankings.push_back(switched.ranked_goals(in, 4));
+      ASSERT_EQ(rankings.back(), fresh.ranked_goals(in, 4)) << "step " << t << ", lambda " << lambda;
+    }
+    differing += rankings[1] != rankings[2] ? 1 : 0;
+    const std::optional<int> a = driver.act(in);
+    ASSERT_TRUE(a.has_value());
+    env.step(*a);
+  }
+  EXPECT_GT(differing, 20);
+  EXPECT_EQ(switched.lambda(), 1.0);
+  EXPECT_EQ(switched.end_lambda(), -1.0);
+  EXPECT_THROW(switched.set_cost_weights(-0.1, -1.0), std::invalid_argument);
+  EXPECT_THROW(switched.set_cost_weights(0.3, std::nan("")), std::invalid_argument);
+  EXPECT_EQ(switched.lambda(), 1.0);  // a refused weight changes nothing
 }
 
 // ... and are built again when the agent stands in another part of the same knowledge, which has other stops.
