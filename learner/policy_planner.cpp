@@ -1,6 +1,7 @@
 #include "learner/policy_planner.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/sim/observation.hpp"
 #include "learner/ppo_config.hpp"
@@ -24,6 +25,9 @@ std::string PolicyPlanner::name() const {
   if (policy_->goal_actions().enabled())
     n += fmt::format(", goal actions (<= {} moves each, ranked with tour weight {})", policy_->goal_actions().max_moves,
                      policy_->goal_actions().ranking.tour_weight);
+  if (policy_->goal_actions().planner_actions())
+    n += fmt::format(", planner actions (lambda {:g}, then {:g})", policy_->goal_actions().ranking.lambda,
+                     fmt::join(policy_->goal_actions().lambdas, ", "));
   if (policy_->uses_hints()) n += fmt::format(", frontier prior {}", policy_->hint_weight());
   if (options_.fallback_after > 0)
     n += fmt::format(", frontier fallback after {} moves without a new cell", options_.fallback_after);

@@ -1,5 +1,6 @@
 #include "learner/ppo_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -46,6 +47,28 @@ std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> net
   return std::make_unique<rl::Policy>(std::move(network), v.observation, config.frontier_prior, v.goal_actions);
 }
 
+std::vector<double> goal_lambdas(const PpoConfig& config) {
+  std::vector<double> lambdas;
+  const std::string& text = config.goal_lambdas;
+  for (std::size_t begin = 0; !text.empty() && begin <= text.size();) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(' ', used) != std::string::npos)
+      throw std::invalid_argument(
+          fmt::format("config field 'goal_lambdas' = {}: '{}' is not a number (comma-separated lambdas)", text, item));
+    lambdas.push_back(value);
+    begin = end + 1;
+  }
+  return lambdas;
+}
+
 ConfigTable ppo_config_table(PpoConfig& c) {
   ConfigTable t;
   t.add("target_exposure", &c.target_exposure, "episode succeeds at this exposure, (0, 1]");
@@ -69,6 +92,9 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("prior_kl_coef", &c.prior_kl_coef, "loss weight of KL(policy || frontier prior) (needs frontier_prior > 0)");
   t.add("goal_max_moves", &c.goal_max_moves,
         "> 0: actions are the frontier planner's 8 best goals, at most this many moves each (0 = moves)");
+  t.add("goal_lambdas", &c.goal_lambdas,
+        "goal actions: 7 comma-separated lambdas make the actions planners that drive goal_max_moves moves (0: the "
+        "ranking planner, k: lambda k, no end game) instead of ranks (\"\" = ranks)");
   t.add("predictor", &c.predictor,
         "ppo+pred: map-predictor checkpoint whose synthesised map the policy plans on (goal actions; \"\" = off)");
   t.add("predictor_delta_free", &c.predictor_delta_free, "ppo+pred: delta_free (-1 = the predictor checkpoint's)");
@@ -152,6 +178,13 @@ void validate(const PpoConfig& c) {
   if (c.env_threads < 1 || c.env_threads > 64) bad("env_threads", c.env_threads, "is outside 1..64");
   if (c.goal_max_moves < 0 || c.goal_max_moves > c.max_steps)
     bad("goal_max_moves", c.goal_max_moves, "is outside 0..max_steps");
+  if (!c.goal_lambdas.empty()) {
+    if (c.goal_max_moves == 0) bad("goal_lambdas", c.goal_lambdas, "needs goal actions (goal_max_moves > 0)");
+    const std::vector<double> lambdas = goal_lambdas(c);
+    if (lambdas.size() != rl::kGoalActions - 1) bad("goal_lambdas", c.goal_lambdas, "must hold 7 lambdas");
+    if (!std::ranges::all_of(lambdas, [](double l) { return l >= 0.0 && std::isfinite(l); }))
+      bad("goal_lambdas", c.goal_lambdas, "must be finite and >= 0");
+  }
   if (!c.predictor.empty()) {
     if (c.goal_max_moves == 0) bad("predictor", c.predictor, "needs goal actions (goal_max_moves > 0)");
     if (c.endgame_fraction > 0.0) bad("predictor", c.predictor, "takes no end-game starts (endgame_fraction: 0)");
@@ -207,6 +240,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   const planning::FrontierConfig planner = hint_planner_config(c);
   v.goal_actions.max_moves = c.goal_max_moves;
   v.goal_actions.ranking = planner;
+  v.goal_actions.lambdas = goal_lambdas(c);
   v.observation.goal_channels = v.goal_actions.enabled() ? rl::kGoalActions : 0;
   if (c.frontier_prior > 0.0F && !v.goal_actions.enabled()) {  // with goal actions the hint is action 0
     v.hint_planner = [planner] { return std::make_unique<planning::FrontierPlanner>(planner); };

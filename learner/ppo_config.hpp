@@ -43,6 +43,10 @@ struct PpoConfig {
   // (an env step, a rollout transition and total_env_steps then count decisions; episode lengths count
   // moves). With frontier_prior the prior is on action 0, the planner's own goal. 0 = moves (the paper's).
   int goal_max_moves = 0;
+  // Planner actions instead of ranks (goal actions only; rl::GoalActionConfig::lambdas): 7 comma-separated
+  // lambdas; action 0 lets the ranking planner (planner_lambda, with its end game) drive the next
+  // goal_max_moves moves, action k the same planner with the k-th lambda and no end game. "" = ranks.
+  std::string goal_lambdas;
   // Prediction in the loop (ppo+pred, the paper's model-based mode; goal actions only): the policy plans on
   // the synthesised map of this map-predictor checkpoint (rl::VecEnvConfig::prediction), and the target,
   // the reward and the episode stats use the exposure with prediction. "" = off.
@@ -106,6 +110,9 @@ struct PpoConfig {
   [[nodiscard]] std::int64_t num_updates() const { return total_env_steps / batch_size(); }
 };
 
+// config.goal_lambdas as numbers (empty for ""); throws std::invalid_argument naming the field for text that
+// is not comma-separated numbers.
+[[nodiscard]] std::vector<double> goal_lambdas(const PpoConfig& config);
 // The table over `config`'s fields (the config must outlive it).
 [[nodiscard]] ConfigTable ppo_config_table(PpoConfig& config);
 // Throws std::invalid_argument naming the first field whose value is out of range.

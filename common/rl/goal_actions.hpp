@@ -14,6 +14,16 @@
 // undoes it; one goal decision covers a whole leg (several moves), so an episode is tens of decisions
 // instead of hundreds of moves and a different choice is carried out. The observation shows the goals: one
 // image channel per rank with the path to that goal (sim::ObservationConfig::goal_channels).
+//
+// Planner actions (GoalActionConfig::lambdas, 7 values): action 0 lets the ranking planner drive the next
+// max_moves moves, action k the same planner with lambda = lambdas[k - 1] and no end game, re-planning every
+// move (a decision ends early only when nothing reachable is left). Always taking action k moves as that
+// planner re-planning every move. Why: a rank means a different thing in every state (rank 3 here is
+// unrelated to rank 3 there), so a preference that many states share, such as a lower lambda paying off a
+// little everywhere, never adds up on one output; "let planner k drive for M moves" means the same
+// everywhere, and one decision then carries M moves' worth of its effect instead of the 2-3 of a goal.
+// The goal channels show each planner's goal. One FrontierPlanner ranks under all eight lambdas
+// (set_cost_weights), sharing its view cache.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -30,8 +40,12 @@ inline constexpr int kGoalActions = 8;  // the policy's 8 outputs: goals of rank
 struct GoalActionConfig {
   int max_moves = 0;  // 0: off (actions are moves); > 0: goal actions, at most this many moves per decision
   planning::FrontierConfig ranking;  // the planner whose goals are ranked (learner: hint_planner_config())
+  // Empty: the actions are ranks of the ranking planner's goals. kGoalActions - 1 lambdas: planner actions
+  // (action k > 0: the ranking planner with lambdas[k - 1] and no end game drives max_moves moves).
+  std::vector<double> lambdas;
 
   [[nodiscard]] bool enabled() const { return max_moves > 0; }
+  [[nodiscard]] bool planner_actions() const { return !lambdas.empty(); }
 };
 
 // Goal actions of at most `max_moves` moves per decision with the default planner's ranking.
@@ -41,7 +55,8 @@ struct GoalActionConfig {
   return c;
 }
 
-// Throws std::invalid_argument for a max_moves outside 0..400.
+// Throws std::invalid_argument for a max_moves outside 0..400, or lambdas that are neither empty nor
+// kGoalActions - 1 values >= 0.
 void validate_goal_action_config(const GoalActionConfig& config);
 
 // One agent's goal decisions. Not thread-safe; one per environment.
@@ -55,7 +70,8 @@ class GoalActions {
     ranked_knowledge_.clear();
     goal_ = -1;
   }
-  // Ranks the goals at this state (a decision point). The ranking depends on the state alone.
+  // Ranks the goals at this state (a decision point): the ranking planner's best 8, or with planner actions
+  // each action's planner's best. The ranking depends on the state alone.
   void decide(const planning::PlannerInput& input);
   // False when nothing reachable is left to expose (no goal): then there is nothing to decide.
   [[nodiscard]] bool has_goals() const { return !goals_.empty(); }
@@ -71,6 +87,10 @@ class GoalActions {
  private:
   GoalActionConfig config_;
   planning::FrontierPlanner ranker_;
+  // Planner actions: makes ranker_ the planner of `action`.
+  void use_planner(int action);
+  // The goals ranker_ gives at this state: 8 ranks, or with planner actions its best goal only.
+  [[nodiscard]] std::vector<int> rank(const planning::PlannerInput& input);
   planning::DistanceField field_;
   std::vector<int> goals_;
   std::vector<std::vector<int>> paths_;

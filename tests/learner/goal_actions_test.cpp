@@ -2,6 +2,9 @@
 // frontier planner's ranked goals, one VecEnv step carries it out as moves, the state is replayed on
 // restore, the prior sits on action 0, and an untrained policy with the prior plans as the frontier planner.
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -299,6 +302,137 @@ TEST(GoalActions, ACheckpointKeepsTheRankingPlannersLambda) {
   PpoConfig bad = c;
   bad.planner_lambda = -1.0;
   EXPECT_EQ(testing::validation_message(bad), "config field 'planner_lambda' = -1 must be finite and >= 0");
+}
+
+// Planner actions (goal_lambdas): action k's goal is the best of the ranking planner with the k-th lambda and
+// no end game (action 0: the ranking planner itself), at every decision of an episode that cycles through
+// the actions, and a decision is max_moves moves; always taking one action moves as that planner re-planning
+// every move.
+constexpr const char* kLambdas = "0.05,0.1,0.15,0.2,0.45,0.7,1";
+constexpr std::array<double, 7> kLambdaValues{0.05, 0.1, 0.15, 0.2, 0.45, 0.7, 1.0};
+
+planning::FrontierConfig planner_of(const planning::FrontierConfig& ranking, int action) {
+  planning::FrontierConfig c = ranking;
+  if (action > 0) {
+    c.lambda = kLambdaValues[static_cast<std::size_t>(action - 1)];
+    c.end_lambda = -1.0;
+  }
+  return c;
+}
+
+// Takes the same goal action at every decision.
+class AlwaysAction final : public planning::Planner {
+ public:
+  AlwaysAction(const rl::GoalActionConfig& config, int action) : goals_(config), action_(action) {}
+  [[nodiscard]] std::string name() const override { return "always one goal action"; }
+  void reset() override { goals_.begin_episode(); }
+  std::optional<int> act(const planning::PlannerInput& input) override {
+    if (std::optional<int> move = goals_.next_move(input)) return move;
+    goals_.decide(input);
+    if (!goals_.has_goals()) return std::nullopt;
+    goals_.begin(action_);
+    return goals_.next_move(input);
+  }
+
+ private:
+  rl::GoalActions goals_;
+  int action_;
+};
+
+TEST(GoalActions, PlannerActionsAreTheGoalsOfThePlannerPerLambda) {
+  PpoConfig c = goal_config(16, 4.0F);
+  c.planner_lambda = 0.3;
+  c.goal_lambdas = kLambdas;
+  const rl::GoalActionConfig config = vec_env_config(c, 1, 0).goal_actions;
+  ASSERT_TRUE(config.planner_actions());
+  ASSERT_EQ(config.lambdas, std::vector<double>(kLambdaValues.begin(), kLambdaValues.end()));
+  const Map map = d1_maps(1)[0];
+  sim::EnvConfig ec;
+  ec.target_exposure = 0.98;
+  sim::MappingEnv env(ec);
+  env.reset(map);
+  rl::GoalActions goals(config);
+  int decisions = 0, distinct = 0;
+  while (!env.done()) {
+    const planning::PlannerInput in{env.knowledge(), env.agent(), env.rays()};
+    goals.decide(in);
+    ASSERT_TRUE(goals.has_goals());
+    ASSERT_EQ(goals.goals().size(), 8U);
+    for (int a = 0; a < rl::kGoalActions; ++a) {
+      planning::FrontierPlanner fresh(planner_of(config.ranking, a));
+      ASSERT_EQ(goals.goals()[static_cast<std::size_t>(a)], fresh.ranked_goals(in, 1).at(0))
+          << "decision " << decisions << ", action " << a;
+    }
+    distinct += std::set<int>(goals.goals().begin(), goals.goals().end()).size() > 1 ? 1 : 0;
+    goals.begin(decisions % rl::kGoalActions);
+    int moves = 0;
+    while (std::optional<int> m = goals.next_move({env.knowledge(), env.agent(), env.rays()})) {
+      ASSERT_FALSE(env.step(*m).collided);
+      ++moves;
+      if (env.done()) break;
+    }
+    if (!env.done()) {
+      ASSERT_EQ(moves, 16) << "decision " << decisions;  // the planner drives max_moves moves
+    }
+    ++decisions;
+  }
+  EXPECT_GT(decisions, 12);
+  EXPECT_GT(distinct, 6);  // the lambdas disagree often enough for the check to mean something
+
+  for (const int action : {0, 3, 7}) {
+    AlwaysAction always(config, action);
+    testing::ResetEveryMove reference(planner_of(config.ranking, action));
+    const planning::EpisodeRecord a = planning::run_episode(always, map, ec);
+    const planning::EpisodeRecord b = planning::run_episode(reference, map, ec);
+    EXPECT_EQ(a.path, b.path) << "action " << action;
+    EXPECT_GT(a.path.size(), 100U) << "action " << action;  // a whole episode (lambda 1 may not finish it)
+  }
+  PolicyPlanner ppo(make_policy(c, 1), PolicyPlannerOptions{});
+  EXPECT_NE(ppo.name().find("planner actions (lambda 0.3, then 0.05, 0.1, 0.15, 0.2, 0.45, 0.7, 1)"), std::string::npos)
+      << ppo.name();
+}
+
+TEST(GoalActions, PlannerLambdasAreCheckedAndKeptInTheCheckpoint) {
+  PpoConfig c = goal_config(8, 4.0F);
+  c.goal_lambdas = kLambdas;
+  EXPECT_EQ(testing::validation_message(c), "accepted");
+  const std::string path = ::testing::TempDir() + "planner_actions.safetensors";
+  save_policy_checkpoint(path, *make_policy(c, 1), nullptr, PolicyCheckpoint{c, {}, "test", {}});
+  EXPECT_EQ(load_policy_checkpoint(path, 1).policy->goal_actions().lambdas,
+            std::vector<double>(kLambdaValues.begin(), kLambdaValues.end()));
+  // A checkpoint from before the field ranks its goals.
+  const std::string old_path = ::testing::TempDir() + "planner_actions_old.safetensors";
+  ASSERT_NO_FATAL_FAILURE(save_without_config_field(path, "goal_lambdas", old_path));
+  EXPECT_FALSE(load_policy_checkpoint(old_path, 1).policy->goal_actions().planner_actions());
+
+  auto message = [&](const std::string& lambdas, int max_moves) {
+    PpoConfig bad = c;
+    bad.goal_lambdas = lambdas;
+    bad.goal_max_moves = max_moves;
+    return testing::validation_message(bad);
+  };
+  EXPECT_EQ(message(kLambdas, 0),
+            std::string("config field 'goal_lambdas' = ") + kLambdas + " needs goal actions (goal_max_moves > 0)");
+  EXPECT_EQ(message("0.1,0.2", 8), "config field 'goal_lambdas' = 0.1,0.2 must hold 7 lambdas");
+  EXPECT_EQ(message("0.1,0.2,0.3,x,0.5,0.6,0.7", 8),
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,x,0.5,0.6,0.7: 'x' is not a number (comma-separated lambdas)");
+  EXPECT_EQ(message("0.1,0.2,0.3,0.4,0.5,0.6,", 8),
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,0.4,0.5,0.6,: '' is not a number (comma-separated lambdas)");
+  EXPECT_EQ(message("0.1,0.2,0.3,0.4,0.5,0.6,0.7x", 8),
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,0.4,0.5,0.6,0.7x: '0.7x' is not a number (comma-separated "
+            "lambdas)");
+  EXPECT_EQ(message("0.1,0.2,0.3,-0.4,0.5,0.6,0.7", 8),
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,-0.4,0.5,0.6,0.7 must be finite and >= 0");
+  EXPECT_EQ(message("0.1,0.2,0.3,inf,0.5,0.6,0.7", 8),
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,inf,0.5,0.6,0.7 must be finite and >= 0");
+  // The action space checks its own settings too.
+  rl::GoalActionConfig g = rl::goal_action_config(8);
+  g.lambdas = {0.1, 0.2};
+  EXPECT_EQ(testing::error_of<std::invalid_argument>([&] { rl::GoalActions a(g); }),
+            "goal actions: 2 planner lambdas given, planner actions take 7");
+  g.lambdas = {0.1, 0.2, 0.3, std::nan(""), 0.5, 0.6, 0.7};
+  EXPECT_EQ(testing::error_of<std::invalid_argument>([&] { rl::GoalActions a(g); }),
+            "goal actions: planner lambda nan must be finite and >= 0");
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ inline std::string validation_message(const learner::PpoConfig& c) {
 // reference an untrained greedy goal policy with the prior must move as.
 class ResetEveryMove final : public planning::Planner {
  public:
+  explicit ResetEveryMove(const planning::FrontierConfig& config = {}) : planner_(config) {}
   [[nodiscard]] std::string name() const override { return "frontier(reset every move)"; }
   std::optional<int> act(const planning::PlannerInput& input) override {
     planner_.reset();
@@ -43,7 +44,7 @@ class ResetEveryMove final : public planning::Planner {
   }
 
  private:
-  planning::FrontierPlanner planner_{planning::FrontierConfig{}};
+  planning::FrontierPlanner planner_;
 };
 
 }  // namespace surveyor::testing
