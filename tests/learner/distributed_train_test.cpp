@@ -242,8 +242,10 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
     }
     return out;
   };
+  // A kill between a checkpoint's write and the removal of the oldest one leaves one more (checked below: the
+  // resumed learner's saves remove it).
   const auto files = checkpoint_files(false);
-  EXPECT_LE(files.size(), 3U);
+  EXPECT_LE(files.size(), 4U);
   for (const auto& f : files) EXPECT_NO_THROW((void)load_policy_checkpoint(f, 1)) << f;
   const auto ckpt = latest_checkpoint(run.run_dir() / "checkpoints");
   ASSERT_FALSE(ckpt.empty());
@@ -276,6 +278,10 @@ TEST(DistributedTraining, FaultDrillKillRestartAndResumeKeepCounters) {
   // The actors that outlived the learner picked up the resumed weights and carried on.
   EXPECT_TRUE(a0->running());
   EXPECT_TRUE(a1->running());
+  // Stopped cleanly, the resumed learner leaves at most keep_checkpoints periodic checkpoints.
+  resumed->kill(SIGTERM);
+  ASSERT_TRUE(resumed->wait_for_exit(30s).has_value()) << resumed->log();
+  EXPECT_LE(checkpoint_files(false).size(), 3U) << resumed->log();
 }
 
 TEST(DistributedTraining, SigtermCheckpointsAndExitsZero) {
