@@ -18,6 +18,7 @@ PolicyPlanner::PolicyPlanner(std::unique_ptr<rl::Policy> policy, const PolicyPla
   const sim::ObservationConfig& o = policy_->observation();
   observation_.resize(static_cast<std::size_t>(o.bytes()));
   scratch_.resize(o.scratch_bytes());
+  if (policy_->goal_actions().enabled()) decisions_.assign(rl::kGoalActions, 0);
 }
 
 std::string PolicyPlanner::name() const {
@@ -68,8 +69,10 @@ std::optional<int> PolicyPlanner::act(const planning::PlannerInput& input) {
     sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_,
                             goals_.goal_paths());
     const std::uint8_t hint = 0;  // the prior's action: the planner's own goal
-    goals_.begin(
-        choose(policy_->uses_hints() ? std::span<const std::uint8_t>(&hint, 1) : std::span<const std::uint8_t>{}));
+    const int action =
+        choose(policy_->uses_hints() ? std::span<const std::uint8_t>(&hint, 1) : std::span<const std::uint8_t>{});
+    ++decisions_[static_cast<std::size_t>(action)];
+    goals_.begin(action);
     return goals_.next_move(input);
   }
   sim::encode_observation(input.knowledge, input.agent, policy_->observation(), observation_, scratch_);

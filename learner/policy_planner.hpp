@@ -46,6 +46,8 @@ class PolicyPlanner final : public planning::Planner {
 
   // Moves decided by the fallback planner since construction (over all episodes).
   [[nodiscard]] std::int64_t fallback_moves() const override { return fallback_moves_; }
+  // Goal actions: per action (goal rank or planner), the decisions the policy made; moves: empty.
+  [[nodiscard]] std::vector<std::int64_t> decisions() const override { return decisions_; }
 
  private:
   int choose(std::span<const std::uint8_t> hints);  // the policy's action for observation_
@@ -61,6 +63,7 @@ class PolicyPlanner final : public planning::Planner {
   int stalled_moves_ = 0;
   bool falling_back_ = false;
   std::int64_t fallback_moves_ = 0;
+  std::vector<std::int64_t> decisions_;  // [kGoalActions] with goal actions, else empty
 };
 
 }  // namespace surveyor::learner

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/util/atomic_file.hpp"
 
@@ -51,8 +52,11 @@ EvalSummary summarize(const EvalRun& run) {
   std::int64_t predictions = 0;
   double prediction_seconds = 0.0;
   s.has_map_score = !run.episodes.empty();
+  std::vector<double> decisions;
   for (const auto& e : run.episodes) {
     fallback_moves += e.fallback_moves;
+    if (decisions.size() < e.decisions.size()) decisions.resize(e.decisions.size(), 0.0);
+    for (std::size_t a = 0; a < e.decisions.size(); ++a) decisions[a] += e.decisions[a];
     s.collisions += e.collisions;
     s.has_map_score = s.has_map_score && e.map_score.building_cells > 0;
     s.prediction = s.prediction || e.prediction;
@@ -77,6 +81,11 @@ EvalSummary summarize(const EvalRun& run) {
   s.mean_final_exposure = s.maps > 0 ? exposure / s.maps : 0.0;
   s.mean_decision_ms = total_steps > 0 ? 1e3 * decision / static_cast<double>(total_steps) : 0.0;
   s.fallback_share = total_steps > 0 ? static_cast<double>(fallback_moves) / static_cast<double>(total_steps) : 0.0;
+  double all_decisions = 0.0;
+  for (const double d : decisions) all_decisions += d;
+  if (all_decisions > 0.0) {
+    for (const double d : decisions) s.decision_shares.push_back(d / all_decisions);
+  }
   const double n = s.maps > 0 ? s.maps : 1.0;
   s.mean_map_accuracy /= n;
   s.mean_free_accuracy /= n;
@@ -106,6 +115,7 @@ nlohmann::json to_json(const EvalRun& run) {
                         {"final_observed_exposure", e.final_observed_exposure},
                         {"predictions", e.predictions},
                         {"prediction_seconds", e.prediction_seconds}});
+    if (!e.decisions.empty()) episodes.back()["decisions"] = e.decisions;
     if (e.map_score.building_cells > 0) {
       episodes.back()["map"] = {{"building_cells", e.map_score.building_cells},
                                 {"decided", e.map_score.decided},
@@ -132,6 +142,7 @@ nlohmann::json to_json(const EvalRun& run) {
             {"mean_final_exposure", s.mean_final_exposure},
             {"mean_decision_ms", s.mean_decision_ms},
             {"fallback_share", s.fallback_share},
+            {"decision_shares", s.decision_shares},
             {"collisions", s.collisions},
             {"prediction", s.prediction},
             {"mean_map_accuracy", s.mean_map_accuracy},
@@ -162,6 +173,7 @@ EvalRun eval_run_from_json(const nlohmann::json& j, std::string_view source) {
     e.final_exposure = field<double>(episodes[i], "final_exposure", where);
     if (episodes[i].contains("collisions")) e.collisions = field<int>(episodes[i], "collisions", where);
     if (episodes[i].contains("fallback_moves")) e.fallback_moves = field<int>(episodes[i], "fallback_moves", where);
+    if (episodes[i].contains("decisions")) e.decisions = field<std::vector<int>>(episodes[i], "decisions", where);
     if (episodes[i].contains("exposure_curve"))
       e.exposure_curve = field<std::vector<float>>(episodes[i], "exposure_curve", where);
     // Written since frontier+pred (older files have none of them: no map score, no prediction).
@@ -274,6 +286,11 @@ std::string format_summary_line(const EvalRun& run, const EvalSummary& s) {
   std::string fallback =
       s.fallback_share > 0.0 ? fmt::format("  fallback {:.1f}% of moves", 100 * s.fallback_share) : "";
   if (s.collisions > 0 || s.prediction) fallback += fmt::format("  collisions {}", s.collisions);
+  if (!s.decision_shares.empty()) {
+    std::vector<std::string> shares;
+    for (const double d : s.decision_shares) shares.push_back(fmt::format("{:.1f}", 100 * d));
+    fallback += fmt::format("  decisions per action {}%", fmt::join(shares, " / "));
+  }
   std::string map;
   if (s.prediction) {
     map = fmt::format(

@@ -24,12 +24,13 @@ struct EvalSummary {
   int maps = 0;
   int successes = 0;
   double success_rate = 0.0;
-  double mean_steps = 0.0;           // over successful episodes
-  double std_steps = 0.0;            // population std over successful episodes
-  double mean_final_exposure = 0.0;  // over all episodes
-  double mean_decision_ms = 0.0;     // planner time per step
-  double fallback_share = 0.0;       // fraction of all moves decided by the planner's fallback
-  long collisions = 0;               // refused moves over all episodes
+  double mean_steps = 0.0;              // over successful episodes
+  double std_steps = 0.0;               // population std over successful episodes
+  double mean_final_exposure = 0.0;     // over all episodes
+  double mean_decision_ms = 0.0;        // planner time per step
+  double fallback_share = 0.0;          // fraction of all moves decided by the planner's fallback
+  std::vector<double> decision_shares;  // per action, its share of all decisions (goal-action policies; else empty)
+  long collisions = 0;                  // refused moves over all episodes
   // The final map against the truth (episode.hpp MapScore), means over all episodes; a run read from a
   // file written before these were recorded has has_map_score = false.
   bool has_map_score = false;

@@ -40,6 +40,7 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
   auto* synthesis = dynamic_cast<MapSynthesis*>(&planner);
   const auto* cost = dynamic_cast<const PredictionCost*>(&planner);
   const std::int64_t fallback_before = planner.fallback_moves();
+  const std::vector<std::int64_t> decisions_before = planner.decisions();
   const std::int64_t predictions_before = cost != nullptr ? cost->predictions() : 0;
   const double prediction_seconds_before = cost != nullptr ? cost->prediction_seconds() : 0.0;
   EpisodeRecord rec;
@@ -76,6 +77,9 @@ EpisodeRecord run_episode(Planner& planner, const Map& map, const sim::EnvConfig
   }
   rec.steps = env.steps();
   rec.fallback_moves = static_cast<int>(planner.fallback_moves() - fallback_before);
+  const std::vector<std::int64_t> decisions_after = planner.decisions();
+  for (std::size_t a = 0; a < decisions_after.size(); ++a)
+    rec.decisions.push_back(static_cast<int>(decisions_after[a] - decisions_before[a]));
   rec.success = success;
   rec.final_exposure = e;
   rec.final_observed_exposure = env.exposure();

@@ -75,6 +75,7 @@ struct EpisodeRecord {
   bool gave_up = false;  // the planner had nothing left to explore before the end
   int collisions = 0;
   int fallback_moves = 0;             // moves the planner's fallback decided (Planner::fallback_moves)
+  std::vector<int> decisions;         // per action, the decisions of the episode (Planner::decisions; often empty)
   double final_exposure = 0.0;        // the exposure the target is checked on (with prediction for +pred planners)
   std::vector<float> exposure_curve;  // that exposure after reset and after every step: [steps + 1]
   std::vector<Cell> path;             // agent cells, start first: [steps + 1]

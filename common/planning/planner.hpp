@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "common/grid/map.hpp"
 #include "common/sim/knowledge.hpp"
@@ -39,6 +40,9 @@ class Planner {
   // Moves another planner decided on this one's behalf since construction (the PPO policy's frontier
   // fallback), so an evaluation shows how much of a result leans on the baseline.
   [[nodiscard]] virtual std::int64_t fallback_moves() const { return 0; }
+  // Per action, the decisions this planner made since construction, for a planner that decides among a fixed
+  // set of options (a goal-action policy: which goal or planner it chose); empty for every other planner.
+  [[nodiscard]] virtual std::vector<std::int64_t> decisions() const { return {}; }
 };
 
 }  // namespace surveyor::planning

@@ -62,6 +62,7 @@ class PredictedPlanner final : public planning::Planner, public planning::MapSyn
   std::optional<int> act(const planning::PlannerInput& input) override;
   // Moves of the fallback on the observed map, plus those the inner planner's own fallback decided.
   [[nodiscard]] std::int64_t fallback_moves() const override { return fallback_moves_ + inner_->fallback_moves(); }
+  [[nodiscard]] std::vector<std::int64_t> decisions() const override { return inner_->decisions(); }
 
   [[nodiscard]] std::span<const std::uint8_t> synthesized(const sim::KnowledgeMap& knowledge) override {
     return view_.synthesized(knowledge);

@@ -47,6 +47,9 @@ class PriorGainPlanner final : public planning::Planner, public planning::Predic
   std::optional<int> act(const planning::PlannerInput& input) override;
   [[nodiscard]] std::int64_t predictions() const override { return view_.predictions(); }
   [[nodiscard]] double prediction_seconds() const override { return view_.prediction_seconds(); }
+  // The inner planner's (ppo+prior: the policy's frontier fallback and goal decisions).
+  [[nodiscard]] std::int64_t fallback_moves() const override { return planner_->fallback_moves(); }
+  [[nodiscard]] std::vector<std::int64_t> decisions() const override { return planner_->decisions(); }
   // Moves planned without blockers because the source had no prediction, since construction.
   [[nodiscard]] std::int64_t unpredicted_moves() const { return view_.unpredicted_moves(); }
   // The blockers of the last act(): nonzero for an unknown cell predicted to be an obstacle.

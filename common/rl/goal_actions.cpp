@@ -88,8 +88,7 @@ std::optional<int> GoalActions::next_move(const planning::PlannerInput& input) {
       goal_ = best[0];
     }
   } else {
-    if (goal_ == input.agent.y * k.width() + input.agent.x || ranker_.utility(input, goal_) == 0)
-      return std::nullopt;
+    if (goal_ == input.agent.y * k.width() + input.agent.x || ranker_.utility(input, goal_) == 0) return std::nullopt;
     if (following_ && moves_ > 0) {
       // The whole ranking, kept with the state it is of: when the planner's best goal has changed, the next
       // decide() is at this very state and reuses it instead of ranking again.

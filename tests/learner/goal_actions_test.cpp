@@ -207,6 +207,11 @@ TEST(GoalActions, AnUntrainedGreedyPolicyWithThePriorPlansAsTheFrontierPlanner) 
       const planning::EpisodeRecord b = planning::run_episode(frontier, map, env);
       EXPECT_EQ(a.path, b.path) << map.name << ", max_moves " << max_moves;
       EXPECT_TRUE(a.success);
+      // Every decision was action 0, the planner's own goal, and the episode record counts them.
+      ASSERT_EQ(a.decisions.size(), 8U);
+      EXPECT_GT(a.decisions[0], 0);
+      EXPECT_TRUE(std::all_of(a.decisions.begin() + 1, a.decisions.end(), [](int d) { return d == 0; }));
+      EXPECT_TRUE(b.decisions.empty());
     }
     EXPECT_NE(ppo.name().find(fmt::format("goal actions (<= {} moves each, ranked with tour weight 0.03)", max_moves)),
               std::string::npos)

@@ -91,6 +91,34 @@ TEST(EvalResults, CompareRefusesGroupsWithoutFrontierOrWithOtherMaps) {
                std::runtime_error);
 }
 
+// A goal-action policy's decisions per action: shares over all decisions of the run, in the summary line and
+// the JSON, read back; a file whose decisions are not a list of numbers is refused naming the episode.
+TEST(EvalResults, DecisionSharesAreOverAllDecisionsAndRoundTrip) {
+  EvalRun run = make_run("ppo+prior", {{100, true}, {300, false}});
+  EXPECT_TRUE(summarize(run).decision_shares.empty());
+  EXPECT_EQ(format_summary_line(run, summarize(run)).find("decisions"), std::string::npos);
+  run.episodes[0].decisions = {6, 2, 0, 0, 0, 0, 0, 0};
+  run.episodes[1].decisions = {10, 0, 0, 2, 0, 0, 0, 0};
+  const EvalSummary s = summarize(run);
+  ASSERT_EQ(s.decision_shares.size(), 8U);
+  EXPECT_DOUBLE_EQ(s.decision_shares[0], 16.0 / 20.0);
+  EXPECT_DOUBLE_EQ(s.decision_shares[3], 2.0 / 20.0);
+  EXPECT_NE(format_summary_line(run, s).find("decisions per action 80.0 / 10.0 / 0.0 / 10.0 / 0.0 / 0.0 / 0.0 / 0.0%"),
+            std::string::npos)
+      << format_summary_line(run, s);
+  nlohmann::json j = to_json(run);
+  EXPECT_EQ(j["summary"]["decision_shares"].size(), 8U);
+  const EvalRun back = eval_run_from_json(j, "x.json");
+  EXPECT_EQ(back.episodes[1].decisions, run.episodes[1].decisions);
+  j["episodes"][1]["decisions"] = "many";
+  try {
+    (void)eval_run_from_json(j, "x.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "x.json: episodes[1]: field 'decisions' has the wrong type");
+  }
+}
+
 TEST(EvalResults, JsonRoundTripAndErrorsNameTheField) {
   const EvalRun run = make_run("frontier", {{100, true}});
   const EvalRun back = eval_run_from_json(to_json(run), "x.json");
