@@ -48,25 +48,8 @@ std::unique_ptr<rl::Policy> make_policy(std::unique_ptr<models::ActorCritic> net
 }
 
 std::vector<double> goal_lambdas(const PpoConfig& config) {
-  std::vector<double> lambdas;
-  const std::string& text = config.goal_lambdas;
-  for (std::size_t begin = 0; !text.empty() && begin <= text.size();) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, end - begin);
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || item.find_first_not_of(' ', used) != std::string::npos)
-      throw std::invalid_argument(
-          fmt::format("config field 'goal_lambdas' = {}: '{}' is not a number (comma-separated lambdas)", text, item));
-    lambdas.push_back(value);
-    begin = end + 1;
-  }
-  return lambdas;
+  if (config.goal_lambdas.empty()) return {};
+  return parse_number_list(config.goal_lambdas, "config field 'goal_lambdas'");
 }
 
 ConfigTable ppo_config_table(PpoConfig& c) {
@@ -182,8 +165,8 @@ void validate(const PpoConfig& c) {
     if (c.goal_max_moves == 0) bad("goal_lambdas", c.goal_lambdas, "needs goal actions (goal_max_moves > 0)");
     const std::vector<double> lambdas = goal_lambdas(c);
     if (lambdas.size() != rl::kGoalActions - 1) bad("goal_lambdas", c.goal_lambdas, "must hold 7 lambdas");
-    if (!std::ranges::all_of(lambdas, [](double l) { return l >= 0.0 && std::isfinite(l); }))
-      bad("goal_lambdas", c.goal_lambdas, "must be finite and >= 0");
+    if (!std::ranges::all_of(lambdas, [](double l) { return l >= 0.0; }))
+      bad("goal_lambdas", c.goal_lambdas, "must be >= 0");
   }
   if (!c.predictor.empty()) {
     if (c.goal_max_moves == 0) bad("predictor", c.predictor, "needs goal actions (goal_max_moves > 0)");

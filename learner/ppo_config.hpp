@@ -111,7 +111,7 @@ struct PpoConfig {
 };
 
 // config.goal_lambdas as numbers (empty for ""); throws std::invalid_argument naming the field for text that
-// is not comma-separated numbers.
+// is not comma-separated finite numbers.
 [[nodiscard]] std::vector<double> goal_lambdas(const PpoConfig& config);
 // The table over `config`'s fields (the config must outlive it).
 [[nodiscard]] ConfigTable ppo_config_table(PpoConfig& config);

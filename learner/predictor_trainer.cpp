@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -29,7 +28,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 std::vector<int> int_list(const std::string& text, const std::string& field) {
   std::vector<int> out;
-  for (double v : parse_list(text, field)) {
+  for (double v : parse_number_list(text, field)) {
     if (v != std::floor(v)) throw std::invalid_argument(fmt::format("{}: '{}' holds a non-integer", field, text));
     out.push_back(static_cast<int>(v));
   }
@@ -265,27 +264,6 @@ CellLoss cell_loss(LossCells mode, const PredictorTrainConfig& c, bool in_buildi
   return {.counted = true, .weight = (observed ? c.observed_weight : 1.0F) * (obstacle ? c.obstacle_weight : 1.0F)};
 }
 
-std::vector<double> parse_list(const std::string& text, const std::string& field) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) {
-      throw std::invalid_argument(fmt::format("{}: '{}' is not a comma-separated list of numbers", field, text));
-    }
-    out.push_back(v);
-  }
-  if (out.empty()) throw std::invalid_argument(fmt::format("{}: empty list", field));
-  return out;
-}
-
 ConfigTable predictor_train_config_table(PredictorTrainConfig& c) {
   ConfigTable t;
   t.add("channels", &c.channels, "encoder widths c_1..c_L, comma-separated");
@@ -346,7 +324,7 @@ void validate(const PredictorTrainConfig& c) {
   if (c.validation_samples < 1) fail("validation_samples", c.validation_samples);
   if (!(c.checkpoint_seconds > 0.0)) fail("checkpoint_seconds", c.checkpoint_seconds);
   if (!(c.target_precision > 0.0 && c.target_precision <= 1.0)) fail("target_precision", c.target_precision);
-  const auto levels = parse_list(c.tune_levels, "tune_levels");
+  const auto levels = parse_number_list(c.tune_levels, "tune_levels");
   for (double l : levels) {
     if (!(l > 0.0 && l <= 1.0)) fail("tune_levels", c.tune_levels);
   }
@@ -535,7 +513,7 @@ PredictorTrainResult train_predictor(const PredictorTrainOptions& options) {
       val_maps.begin() +
           static_cast<std::ptrdiff_t>(
               c.tune_maps == 0 ? val_maps.size() : std::min(val_maps.size(), static_cast<std::size_t>(c.tune_maps))));
-  const auto levels = parse_list(c.tune_levels, "tune_levels");
+  const auto levels = parse_number_list(c.tune_levels, "tune_levels");
   const auto by_level = predict::level_samples(tune_maps, levels, sim::EnvConfig{}, c.dataset_threads);
   std::vector<predict::Sample> samples;
   for (const auto& l : by_level) samples.insert(samples.end(), l.samples.begin(), l.samples.end());

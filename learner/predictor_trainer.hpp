@@ -79,8 +79,6 @@ struct CellLoss {
 [[nodiscard]] ConfigTable predictor_train_config_table(PredictorTrainConfig& config);
 // Throws std::invalid_argument naming the field that is out of range.
 void validate(const PredictorTrainConfig& config);
-// "0.25,0.5" -> {0.25, 0.5}; throws std::invalid_argument naming `field` on a bad entry.
-[[nodiscard]] std::vector<double> parse_list(const std::string& text, const std::string& field);
 
 struct PredictorTrainOptions {
   PredictorTrainConfig config;

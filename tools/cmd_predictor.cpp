@@ -126,7 +126,7 @@ int run_eval(const EvalOptions& o) {
   check_delta_option(o.delta_obstacle, "--delta-obstacle");
   if (o.threads < 1 || o.threads > 64)
     throw std::invalid_argument(fmt::format("--threads {} is not in 1..64", o.threads));
-  const auto levels = learner::parse_list(o.levels, "--levels");
+  const auto levels = parse_number_list(o.levels, "--levels");
   for (double l : levels) {
     if (!(l > 0.0 && l <= 1.0)) throw std::invalid_argument(fmt::format("--levels: {} is not in (0, 1]", l));
   }
@@ -198,8 +198,8 @@ int run_tune_planning(const TuneOptions& o) {
   if (o.max_steps < 1) throw std::invalid_argument(fmt::format("--max-steps {} must be >= 1", o.max_steps));
   if (o.threads < 1 || o.threads > 64)
     throw std::invalid_argument(fmt::format("--threads {} is not in 1..64", o.threads));
-  const auto free_grid = learner::parse_list(o.delta_free_grid, "--delta-free-grid");
-  const auto obstacle_grid = learner::parse_list(o.delta_obstacle_grid, "--delta-obstacle-grid");
+  const auto free_grid = parse_number_list(o.delta_free_grid, "--delta-free-grid");
+  const auto obstacle_grid = parse_number_list(o.delta_obstacle_grid, "--delta-obstacle-grid");
   for (const auto& [grid, name] :
        {std::pair{&free_grid, "--delta-free-grid"}, std::pair{&obstacle_grid, "--delta-obstacle-grid"}}) {
     if (grid->empty()) throw std::invalid_argument(fmt::format("{}: no value", name));
@@ -282,7 +282,7 @@ int run_tune(const TuneOptions& o) {
   if (o.planning) return run_tune_planning(o);
   if (o.out.empty()) throw std::invalid_argument("tune-predictor: --out FILE is required");
   if (o.checkpoint.empty()) throw std::invalid_argument("--checkpoint FILE is required");
-  const auto levels = learner::parse_list(o.levels, "--levels");
+  const auto levels = parse_number_list(o.levels, "--levels");
   const maps::MapSet set = read_maps(o.maps);
   auto loaded = models::load_map_predictor(o.checkpoint, o.threads);
   const auto by_level = predict::level_samples(set.maps, levels, sim::EnvConfig{}, o.threads);

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -11,6 +12,27 @@
 #include "common/util/atomic_file.hpp"
 
 namespace surveyor {
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& field) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a comma-separated list of numbers", field, text));
+    }
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument(fmt::format("{}: empty list", field));
+  return out;
+}
 namespace {
 
 template <typename T>

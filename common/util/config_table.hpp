@@ -19,6 +19,10 @@
 
 namespace surveyor {
 
+// "0.25,0.5" -> {0.25, 0.5} (a list-valued field is a string of comma-separated numbers); throws
+// std::invalid_argument naming `field` for an empty list or an entry that is not a finite number.
+[[nodiscard]] std::vector<double> parse_number_list(const std::string& text, const std::string& field);
+
 class ConfigTable {
  public:
   using Target = std::variant<int*, std::int64_t*, std::uint64_t*, float*, double*, bool*, std::string*>;

@@ -419,17 +419,16 @@ TEST(GoalActions, PlannerLambdasAreCheckedAndKeptInTheCheckpoint) {
   EXPECT_EQ(message(kLambdas, 0),
             std::string("config field 'goal_lambdas' = ") + kLambdas + " needs goal actions (goal_max_moves > 0)");
   EXPECT_EQ(message("0.1,0.2", 8), "config field 'goal_lambdas' = 0.1,0.2 must hold 7 lambdas");
-  EXPECT_EQ(message("0.1,0.2,0.3,x,0.5,0.6,0.7", 8),
-            "config field 'goal_lambdas' = 0.1,0.2,0.3,x,0.5,0.6,0.7: 'x' is not a number (comma-separated lambdas)");
+  auto not_a_list = [](const std::string& lambdas) {
+    return "config field 'goal_lambdas': '" + lambdas + "' is not a comma-separated list of numbers";
+  };
+  EXPECT_EQ(message("0.1,0.2,0.3,x,0.5,0.6,0.7", 8), not_a_list("0.1,0.2,0.3,x,0.5,0.6,0.7"));
+  EXPECT_EQ(message("0.1,0.2,0.3,0.4,0.5,0.6,0.7x", 8), not_a_list("0.1,0.2,0.3,0.4,0.5,0.6,0.7x"));
+  EXPECT_EQ(message("0.1,0.2,0.3,inf,0.5,0.6,0.7", 8), not_a_list("0.1,0.2,0.3,inf,0.5,0.6,0.7"));
   EXPECT_EQ(message("0.1,0.2,0.3,0.4,0.5,0.6,", 8),
-            "config field 'goal_lambdas' = 0.1,0.2,0.3,0.4,0.5,0.6,: '' is not a number (comma-separated lambdas)");
-  EXPECT_EQ(message("0.1,0.2,0.3,0.4,0.5,0.6,0.7x", 8),
-            "config field 'goal_lambdas' = 0.1,0.2,0.3,0.4,0.5,0.6,0.7x: '0.7x' is not a number (comma-separated "
-            "lambdas)");
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,0.4,0.5,0.6, must hold 7 lambdas");
   EXPECT_EQ(message("0.1,0.2,0.3,-0.4,0.5,0.6,0.7", 8),
-            "config field 'goal_lambdas' = 0.1,0.2,0.3,-0.4,0.5,0.6,0.7 must be finite and >= 0");
-  EXPECT_EQ(message("0.1,0.2,0.3,inf,0.5,0.6,0.7", 8),
-            "config field 'goal_lambdas' = 0.1,0.2,0.3,inf,0.5,0.6,0.7 must be finite and >= 0");
+            "config field 'goal_lambdas' = 0.1,0.2,0.3,-0.4,0.5,0.6,0.7 must be >= 0");
   // The action space checks its own settings too.
   rl::GoalActionConfig g = rl::goal_action_config(8);
   g.lambdas = {0.1, 0.2};
