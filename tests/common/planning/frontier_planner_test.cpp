@@ -13,6 +13,7 @@
 
 #include "common/maps/generate.hpp"
 #include "common/sim/mapping_env.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/test_maps.hpp"
 
 namespace surveyor::planning {
@@ -714,8 +715,10 @@ TEST(FrontierPlanner, SwitchedCostWeightsRankAsAPlannerBuiltWithThem) {
   EXPECT_GT(differing, 20);
   EXPECT_EQ(switched.lambda(), 1.0);
   EXPECT_EQ(switched.end_lambda(), -1.0);
-  EXPECT_THROW(switched.set_cost_weights(-0.1, -1.0), std::invalid_argument);
-  EXPECT_THROW(switched.set_cost_weights(0.3, std::nan("")), std::invalid_argument);
+  EXPECT_EQ(testing::error_of<std::invalid_argument>([&] { switched.set_cost_weights(-0.1, -1.0); }),
+            "frontier: lambda -0.1 must be >= 0");
+  EXPECT_EQ(testing::error_of<std::invalid_argument>([&] { switched.set_cost_weights(0.3, std::nan("")); }),
+            "frontier: end_lambda is NaN (negative turns the end game off)");
   EXPECT_EQ(switched.lambda(), 1.0);  // a refused weight changes nothing
 }
 
