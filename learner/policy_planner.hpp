@@ -42,6 +42,8 @@ class PolicyPlanner final : public planning::Planner {
 
   [[nodiscard]] std::string name() const override;
   void reset() override;
+  // Sampling restarts from the stream (options.seed, episode).
+  void seed_episode(std::uint64_t episode) override { rng_ = nn::Rng::stream(options_.seed, episode); }
   std::optional<int> act(const planning::PlannerInput& input) override;
 
   // Moves decided by the fallback planner since construction (over all episodes).

@@ -26,6 +26,7 @@ std::vector<planning::EpisodeRecord> run_on_maps(const PlannerFactory& factory, 
     try {
       auto planner = factory();
       for (std::size_t i = next++; i < maps.size(); i = next++) {
+        planner->seed_episode(i);
         records[i] = planning::run_episode(*planner, maps[i], config);
         successes += records[i].success ? 1 : 0;
         const std::size_t done = ++finished;

@@ -1,6 +1,7 @@
 #pragma once
 // Runs a planner over a list of maps on several threads, one planner instance per thread, and returns
-// the episodes in map order (so results do not depend on the thread count).
+// the episodes in map order. Each episode's planner is seeded with its map's index (Planner::seed_episode),
+// so the results, sampled ones included, do not depend on the thread count.
 #include <functional>
 #include <memory>
 #include <string>

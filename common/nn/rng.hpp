@@ -21,6 +21,14 @@ class Rng {
     for (auto& word : state_) word = splitmix64(x);
   }
 
+  // The `index`-th of the independent streams of `seed` (one per episode, say). Both are hashed, so the streams
+  // of neighbouring indices share no state word, as reseed(seed + index) would.
+  static Rng stream(std::uint64_t seed, std::uint64_t index) {
+    std::uint64_t x = seed;
+    std::uint64_t y = splitmix64(x) ^ index;
+    return Rng(splitmix64(y));
+  }
+
   // UniformRandomBitGenerator interface, so <random> distributions accept it too.
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return std::numeric_limits<result_type>::max(); }

@@ -34,6 +34,10 @@ class Planner {
   [[nodiscard]] virtual std::string name() const = 0;
   // Called at the start of every episode.
   virtual void reset() {}
+  // Called before reset() by a caller that runs several episodes on one instance (tools::run_on_maps): a
+  // planner that draws random numbers restarts its draws from `episode`, so what it does on an episode does
+  // not depend on which episodes the instance ran before, and an evaluation on many threads equals one on one.
+  virtual void seed_episode(std::uint64_t /*episode*/) {}
   // The next action (0..7), or nullopt when the planner has nothing left to explore (no reachable
   // frontier): the episode cannot make progress and the caller should end it.
   virtual std::optional<int> act(const PlannerInput& input) = 0;

@@ -59,6 +59,7 @@ class PredictedPlanner final : public planning::Planner, public planning::MapSyn
 
   [[nodiscard]] std::string name() const override;
   void reset() override;
+  void seed_episode(std::uint64_t episode) override { inner_->seed_episode(episode); }
   std::optional<int> act(const planning::PlannerInput& input) override;
   // Moves of the fallback on the observed map, plus those the inner planner's own fallback decided.
   [[nodiscard]] std::int64_t fallback_moves() const override { return fallback_moves_ + inner_->fallback_moves(); }

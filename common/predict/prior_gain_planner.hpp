@@ -44,6 +44,7 @@ class PriorGainPlanner final : public planning::Planner, public planning::Predic
 
   [[nodiscard]] std::string name() const override;
   void reset() override;
+  void seed_episode(std::uint64_t episode) override { planner_->seed_episode(episode); }
   std::optional<int> act(const planning::PlannerInput& input) override;
   [[nodiscard]] std::int64_t predictions() const override { return view_.predictions(); }
   [[nodiscard]] double prediction_seconds() const override { return view_.prediction_seconds(); }

@@ -1,5 +1,5 @@
 # CLI unit and integration tests (the integration tests run the real surveyor binary).
-surveyor_add_test(test_tools SOURCES eval_results_test.cpp LIBS surveyor_tools)
+surveyor_add_test(test_tools SOURCES eval_results_test.cpp eval_runner_test.cpp LIBS surveyor_tools)
 surveyor_add_test(test_cli SOURCES maps_cli_test.cpp eval_cli_test.cpp bench_cli_test.cpp goal_headroom_cli_test.cpp LIBS surveyor_util nlohmann_json::nlohmann_json)
 add_dependencies(test_cli surveyor)
 # surveyor launch / monitor with the real learner and actor executables.
