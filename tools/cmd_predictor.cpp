@@ -202,7 +202,6 @@ int run_tune_planning(const TuneOptions& o) {
   const auto obstacle_grid = parse_number_list(o.delta_obstacle_grid, "--delta-obstacle-grid");
   for (const auto& [grid, name] :
        {std::pair{&free_grid, "--delta-free-grid"}, std::pair{&obstacle_grid, "--delta-obstacle-grid"}}) {
-    if (grid->empty()) throw std::invalid_argument(fmt::format("{}: no value", name));
     for (double d : *grid) {
       if (!(d >= 0.0 && d <= 1.0)) throw std::invalid_argument(fmt::format("{}: {} is not in [0, 1]", name, d));
     }
