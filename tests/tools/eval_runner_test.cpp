@@ -17,6 +17,7 @@ namespace {
 
 std::vector<Map> rooms() {
   std::vector<Map> maps;
+  maps.reserve(6);
   for (int i = 0; i < 6; ++i) maps.push_back(testing::empty_room(14 + i, 10 + i));
   return maps;
 }
