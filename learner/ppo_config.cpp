@@ -59,6 +59,9 @@ ConfigTable ppo_config_table(PpoConfig& c) {
   t.add("collision_penalty", &c.collision_penalty, "l: extra penalty of a collision");
   t.add("exposure_reward_scale", &c.exposure_reward_scale, "d: reward per newly exposed cell at E = 1");
   t.add("exposure_reward_linear", &c.exposure_reward_linear, "w: reward d * n_new * (E^4 + w); 0 = the paper's");
+  t.add("exposure_reward_integral", &c.exposure_reward_integral,
+        "reward the exposure gained up to the target as d * N * the integral of (E^4 + w): a potential, so with gamma "
+        "1 the return is a constant minus the steps (false = the paper's d * n_new * (E^4 + w))");
   t.add("obs_window", &c.obs_window, "agent-centred crop side in cells");
   t.add("obs_output", &c.obs_output, "network input side in pixels");
   t.add("obs_pooling", &c.obs_pooling, "pooling of the crop: max | mean");
@@ -211,6 +214,7 @@ rl::VecEnvConfig vec_env_config(const PpoConfig& c, int num_envs, std::uint64_t 
   v.env.collision_penalty = c.collision_penalty;
   v.env.exposure_reward_scale = c.exposure_reward_scale;
   v.env.exposure_reward_linear = c.exposure_reward_linear;
+  v.env.exposure_reward_integral = c.exposure_reward_integral;
   v.observation.window = c.obs_window;
   v.observation.output = c.obs_output;
   v.observation.pooling = sim::parse_pooling(c.obs_pooling);

@@ -22,10 +22,11 @@ struct PpoConfig {
   float collision_penalty = 2.0F;       // l of the paper's reward
   float exposure_reward_scale = 0.1F;   // d of the paper's reward
   float exposure_reward_linear = 0.0F;  // w: reward d * n_new * (E^4 + w); 0 = the paper's (common/sim/mapping_env.hpp)
-  int obs_window = 128;                 // agent-centred crop side, cells
-  int obs_output = 64;                  // network input side, pixels (window / output = pooling factor)
-  std::string obs_pooling = "max";      // max | mean
-  int obs_global_window = 0;            // second channel: this crop pooled to obs_output (0 = one channel, the paper's)
+  bool exposure_reward_integral = false;  // the exposure term as a potential up to the target (false = the paper's)
+  int obs_window = 128;                   // agent-centred crop side, cells
+  int obs_output = 64;                    // network input side, pixels (window / output = pooling factor)
+  std::string obs_pooling = "max";        // max | mean
+  int obs_global_window = 0;  // second channel: this crop pooled to obs_output (0 = one channel, the paper's)
   std::string obs_global_pooling = "mean";  // pooling of the global channel: max | mean
   float obs_scale = 1.0F / 30.0F;           // network input = cell value * obs_scale (obstacle 1, unknown 0.5)
   bool random_start = true;                 // training episodes start on a random free cell

@@ -181,7 +181,7 @@ sim::StepResult VecEnv::with_prediction(std::size_t i, sim::StepResult r) {
   r.newly_exposed = std::max(0, score.decided - decided_[i]);
   decided_[i] = score.decided;
   exposures_[i] = exposure;
-  r.reward = sim::step_reward(config_.env, r.collided, r.newly_exposed, exposure);
+  r.reward = sim::step_reward(config_.env, r.collided, r.newly_exposed, exposure, score.building_cells);
   r.success = r.success || exposure >= config_.env.target_exposure;
   r.done = r.done || r.success;
   predicted_[i] = r.success ? 1 : 0;

@@ -1,5 +1,6 @@
 #include "common/sim/mapping_env.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -61,8 +62,19 @@ int MappingEnv::sense() {
   return exposed;
 }
 
-float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure) {
+float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure, int building_cells) {
   if (collided) return -1.0F - config.collision_penalty;
+  if (config.exposure_reward_integral) {
+    const double w = config.exposure_reward_linear;
+    const auto potential = [&](double e) {
+      const double x = std::min(e, config.target_exposure);
+      const double x2 = x * x;
+      return x2 * x2 * x / 5.0 + w * x;
+    };
+    const double before = exposure - static_cast<double>(newly_exposed) / building_cells;
+    return -1.0F + static_cast<float>(static_cast<double>(config.exposure_reward_scale) * building_cells *
+                                      (potential(exposure) - potential(before)));
+  }
   const double e2 = exposure * exposure;
   return -1.0F + static_cast<float>(config.exposure_reward_scale * static_cast<float>(newly_exposed) *
                                     (e2 * e2 + config.exposure_reward_linear));
@@ -85,7 +97,8 @@ StepResult MappingEnv::step(int action) {
   } else {
     result.collided = true;
   }
-  result.reward = step_reward(config_, result.collided, result.newly_exposed, knowledge_.exposure());
+  result.reward =
+      step_reward(config_, result.collided, result.newly_exposed, knowledge_.exposure(), knowledge_.building_cells());
   result.success = knowledge_.exposure() >= config_.target_exposure;
   result.done = done_ = result.success || steps_ >= config_.max_steps;
   return result;

@@ -32,6 +32,15 @@
 //     w = 0 is the paper's reward. w > 0 (exposure_reward_linear) adds a reward linear in the newly exposed
 //     cells: with E^4 alone a random policy (E ~ 0.2 after 400 steps on d1) earns almost nothing for
 //     exploring, and PPO on 2 cores spends its budget learning only to avoid walls (docs/RESULTS.md).
+//     With exposure_reward_integral the exposure term is d * N * (F(min(E, T)) - F(min(E_prev, T))), the
+//     integral of the same density (E^4 + w) over the exposure this step gained up to the target T
+//     (F(E) = E^5 / 5 + w E, N the building cells). It is a potential: an episode's exposure rewards sum
+//     to d * N * (F(T) - F(E_0)) on every successful path, so with gamma 1 the return is a constant minus
+//     the steps and the collision penalties, the task's own objective. The per-cell sum pays for exposing
+//     cells in large chunks late (E after the step) and for the cells past the target on the last step,
+//     which on d1 is worth as much as ten steps (docs/RESULTS.md, "The reward PPO maximises"). On the
+//     exposure with prediction (rl::VecEnv), which falls when a prediction withdraws cells, a fall earns
+//     nothing, so there the sum is exact only while the decided cells only grow.
 //  4. The episode ends (done) when E >= target_exposure (success) or after max_steps steps.
 //
 // Determinism: the environment has no randomness of its own. The same map, start and actions give the
@@ -48,12 +57,13 @@
 namespace surveyor::sim {
 
 struct EnvConfig {
-  SensorConfig sensor;                  // 16 rays, range 20 cells
-  int max_steps = 400;                  // episode length limit (the paper's success criterion)
-  double target_exposure = 0.98;        // E at which the episode succeeds, in (0, 1]
-  float collision_penalty = 2.0F;       // l: extra penalty of a collision (paper: l > 1)
-  float exposure_reward_scale = 0.1F;   // d: reward per newly exposed cell at full exposure (E = 1)
-  float exposure_reward_linear = 0.0F;  // w: added to E^4 (0 = the paper's reward)
+  SensorConfig sensor;                    // 16 rays, range 20 cells
+  int max_steps = 400;                    // episode length limit (the paper's success criterion)
+  double target_exposure = 0.98;          // E at which the episode succeeds, in (0, 1]
+  float collision_penalty = 2.0F;         // l: extra penalty of a collision (paper: l > 1)
+  float exposure_reward_scale = 0.1F;     // d: reward per newly exposed cell at full exposure (E = 1)
+  float exposure_reward_linear = 0.0F;    // w: added to E^4 (0 = the paper's reward)
+  bool exposure_reward_integral = false;  // the exposure term as the potential of step 3 (false = the paper's)
 };
 
 // Throws std::invalid_argument naming the field when a value is out of range.
@@ -67,10 +77,11 @@ struct StepResult {
   bool success = false;   // exposure reached the target
 };
 
-// The paper's reward of one step (step 3 above): a collision, or a move that exposed `newly_exposed` building
-// cells and left the exposure at `exposure`. (The +pred training envs, rl::VecEnv, score it on the exposure
-// with prediction.)
-[[nodiscard]] float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure);
+// The reward of one step (step 3 above): a collision, or a move that exposed `newly_exposed` of the map's
+// `building_cells` and left the exposure at `exposure`. (The +pred training envs, rl::VecEnv, score it on the
+// exposure with prediction.)
+[[nodiscard]] float step_reward(const EnvConfig& config, bool collided, int newly_exposed, double exposure,
+                                int building_cells);
 
 class MappingEnv {
  public:

@@ -183,7 +183,7 @@ TEST(PredictionInTheLoop, RewardsAreThoseOfTheExposureWithPrediction) {
     observed_only += r.reward;
     const planning::MapScore s = planning::score_map(map, view.synthesized(env.knowledge()));
     expected += sim::step_reward(plain.env, r.collided, std::max(0, s.decided - decided),
-                                 static_cast<double>(s.decided) / s.building_cells);
+                                 static_cast<double>(s.decided) / s.building_cells, s.building_cells);
     decided = s.decided;
   }
   EXPECT_FLOAT_EQ(rewards[0], expected);

@@ -12,5 +12,6 @@ add_dependencies(test_predictor_cli surveyor)
 surveyor_add_test(test_eval_service SOURCES eval_service_cli_test.cpp LIBS surveyor_util nlohmann_json::nlohmann_json)
 add_dependencies(test_eval_service surveyor surveyor-predictor)
 # tools/experiments/move_starts.py (needs python3, which tools/install_deps.sh installs) against the C++ map-set reader,
+# tools/experiments/episode_returns.py against hand-worked returns,
 # and the arguments tools/experiments/prior_eval.sh refuses.
-surveyor_add_test(test_experiment_scripts SOURCES move_starts_script_test.cpp prior_eval_script_test.cpp LIBS surveyor_maps surveyor_util ZLIB::ZLIB)
+surveyor_add_test(test_experiment_scripts SOURCES move_starts_script_test.cpp prior_eval_script_test.cpp episode_returns_script_test.cpp LIBS surveyor_maps surveyor_util ZLIB::ZLIB)

@@ -73,6 +73,64 @@ TEST(MappingEnv, RewardMatchesThePaperFormulaByHand) {
   EXPECT_THROW(env.step(kRight), std::logic_error);
 }
 
+TEST(MappingEnv, IntegralRewardIsTheExposureIntegralUpToTheTarget) {
+  const Map map = testing::map_from_ascii({"        ", " S..... ", "        "});
+  EnvConfig c = four_ray_config();
+  c.exposure_reward_linear = 0.25F;
+  c.exposure_reward_integral = true;
+  c.target_exposure = 0.9;
+  const auto potential = [](double e) { return std::pow(e, 5) / 5.0 + 0.25 * e; };
+  MappingEnv env(c);
+  env.reset(map);                                         // E = 4/6
+  EXPECT_FLOAT_EQ(env.step(kLeft).reward, -1.0F - 2.5F);  // the collision and step terms are the paper's
+  const StepResult r = env.step(kRight);                  // E = 5/6
+  EXPECT_FLOAT_EQ(r.reward, static_cast<float>(-1.0 + 0.5 * 6 * (potential(5.0 / 6.0) - potential(4.0 / 6.0))));
+  // E = 1 passes the target 0.9: the cells beyond it earn nothing.
+  const StepResult last = env.step(kRight);
+  EXPECT_TRUE(last.success);
+  EXPECT_FLOAT_EQ(last.reward, static_cast<float>(-1.0 + 0.5 * 6 * (potential(0.9) - potential(5.0 / 6.0))));
+}
+
+// The point of the integral form: every successful episode earns the same exposure reward, whatever order the
+// cells came in, so the return is a constant minus the steps and the collision penalties. The per-cell sum of
+// the paper's form depends on the order (it pays E after the step for a whole chunk).
+TEST(MappingEnv, IntegralRewardSumsToAConstantMinusTheStepsOnEveryPath) {
+  const Map map = testing::empty_room(30, 20);
+  EnvConfig c;
+  c.max_steps = 5000;
+  c.target_exposure = 0.95;
+  c.exposure_reward_scale = 10.0F;
+  c.exposure_reward_linear = 0.1F;
+  std::vector<double> per_cell_totals;
+  for (const bool integral : {true, false}) {
+    c.exposure_reward_integral = integral;
+    for (const unsigned seed : {1U, 2U, 3U}) {
+      MappingEnv env(c);
+      env.reset(map);
+      const double start_exposure = env.exposure();
+      std::mt19937 rng(seed);
+      double total = 0.0;
+      int collisions = 0;
+      while (!env.done()) {
+        const StepResult r = env.step(static_cast<int>(rng() % 8));
+        total += r.reward;
+        collisions += r.collided ? 1 : 0;
+      }
+      ASSERT_TRUE(env.knowledge().exposure() >= c.target_exposure) << "seed " << seed;
+      const double exposure_reward = total + env.steps() + static_cast<double>(c.collision_penalty) * collisions;
+      if (integral) {
+        const auto potential = [](double e) { return std::pow(e, 5) / 5.0 + 0.1 * e; };
+        const int n = env.knowledge().building_cells();
+        EXPECT_NEAR(exposure_reward, 10.0 * n * (potential(0.95) - potential(start_exposure)), 0.05) << "seed " << seed;
+      } else {
+        per_cell_totals.push_back(exposure_reward);
+      }
+    }
+  }
+  EXPECT_NE(per_cell_totals[0], per_cell_totals[1]);
+  EXPECT_NE(per_cell_totals[1], per_cell_totals[2]);
+}
+
 TEST(MappingEnv, EndsAtTheStepLimitWithoutSuccess) {
   const Map map = testing::map_from_ascii({"       ", " S#... ", "       "});
   EnvConfig c = four_ray_config();
