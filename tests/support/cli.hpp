@@ -47,6 +47,22 @@ inline void expect_refusal(const CliResult& r, const std::string& what, const st
   EXPECT_NE(r.output.find(needle), std::string::npos) << what << "\n" << r.output;
 }
 
+// Runs `python3 tools/experiments/<script> <args>` from the source tree.
+inline CliResult run_python_script(const TempDir& dir, const std::string& script, const std::string& args) {
+  std::string command = "python3 '";
+  command += SURVEYOR_TEST_SOURCE_DIR;
+  command += "/tools/experiments/" + script + "' " + args;
+  return run_command(dir, command);
+}
+
+// expect_refusal for a Python experiment script, which also must not die with a traceback.
+inline void expect_script_refusal(const TempDir& dir, const std::string& script, const std::string& args,
+                                  const std::string& needle) {
+  const CliResult r = run_python_script(dir, script, args);
+  expect_refusal(r, args, needle);
+  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << args << "\n" << r.output;
+}
+
 // expect_refusal for `surveyor <args>`.
 inline void expect_cli_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
   expect_refusal(run_surveyor(dir, args), args, needle);

@@ -11,20 +11,11 @@ namespace surveyor {
 namespace {
 
 using testing::CliResult;
-using testing::expect_refusal;
-using testing::run_command;
+using testing::expect_script_refusal;
+using testing::run_python_script;
 using testing::TempDir;
 
-CliResult run_script(const TempDir& dir, const std::string& args) {
-  return run_command(
-      dir, "python3 '" + std::string(SURVEYOR_TEST_SOURCE_DIR) + "/tools/experiments/episode_returns.py' " + args);
-}
-
-void expect_script_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
-  const CliResult r = run_script(dir, args);
-  expect_refusal(r, args, needle);
-  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << args << "\n" << r.output;
-}
+constexpr const char* kScript = "episode_returns.py";
 
 // One episode on a 10-cell map, target 0.9: a move exposing 2 cells (E 0.6), a collision, a move exposing 4
 // (E 1.0, past the target).
@@ -37,7 +28,8 @@ std::string run_json(const std::string& map_id) {
 TEST(EpisodeReturnsScript, ComputesBothRewardFormsAsWorkedOutByHand) {
   TempDir dir;
   write_file_atomically(dir.file("run.json"), run_json("m0"));
-  const CliResult r = run_script(dir, "--d 10 --w 0.1 --collision 2 --gamma 0.5 " + dir.file("run.json").string());
+  const CliResult r =
+      run_python_script(dir, kScript, "--d 10 --w 0.1 --collision 2 --gamma 0.5 " + dir.file("run.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Per cell: 3.592 (-1 + 10 * 2 * (0.6^4 + 0.1)), -3 (collision), 43 (-1 + 10 * 4 * (1 + 0.1)); gamma 0.5:
   // 3.592 - 1.5 + 10.75 = 12.842; gamma 1: 43.592. Integral (F(E) = E^5 / 5 + 0.1 E, E capped at 0.9):
@@ -55,13 +47,13 @@ TEST(EpisodeReturnsScript, RefusesBadInputNamingTheFile) {
   write_file_atomically(dir.file("other.json"), R"({"target": 0.9, "runs": []})");
   write_file_atomically(dir.file("empty.json"), R"({"target": 0.9, "episodes": []})");
   const std::string a = dir.file("a.json").string();
-  expect_script_failure(dir, a + " " + dir.file("b.json").string(), "b.json: its maps are not those of");
-  expect_script_failure(dir, dir.file("missing.json").string(), "missing.json: No such file or directory");
-  expect_script_failure(dir, dir.file("text.json").string(), "text.json: not JSON");
-  expect_script_failure(dir, dir.file("other.json").string(), "other.json: not an eval --json run (KeyError");
-  expect_script_failure(dir, dir.file("empty.json").string(), "empty.json: the run has no episodes");
-  expect_script_failure(dir, "--gamma 0 " + a, "--gamma 0.0 is outside (0, 1]");
-  expect_script_failure(dir, "--d -1 " + a, "--d, --w and --collision must be >= 0");
+  expect_script_refusal(dir, kScript, a + " " + dir.file("b.json").string(), "b.json: its maps are not those of");
+  expect_script_refusal(dir, kScript, dir.file("missing.json").string(), "missing.json: No such file or directory");
+  expect_script_refusal(dir, kScript, dir.file("text.json").string(), "text.json: not JSON");
+  expect_script_refusal(dir, kScript, dir.file("other.json").string(), "other.json: not an eval --json run (KeyError");
+  expect_script_refusal(dir, kScript, dir.file("empty.json").string(), "empty.json: the run has no episodes");
+  expect_script_refusal(dir, kScript, "--gamma 0 " + a, "--gamma 0.0 is outside (0, 1]");
+  expect_script_refusal(dir, kScript, "--d -1 " + a, "--d, --w and --collision must be >= 0");
 }
 
 }  // namespace

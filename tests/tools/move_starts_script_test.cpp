@@ -18,20 +18,15 @@ namespace surveyor {
 namespace {
 
 using testing::CliResult;
-using testing::expect_refusal;
 using testing::map_set_container;
-using testing::run_command;
 using testing::TempDir;
 
 CliResult run_script(const TempDir& dir, const std::string& args) {
-  return run_command(
-      dir, "python3 '" + std::string(SURVEYOR_TEST_SOURCE_DIR) + "/tools/experiments/move_starts.py' " + args);
+  return testing::run_python_script(dir, "move_starts.py", args);
 }
 
 void expect_script_failure(const TempDir& dir, const std::string& args, const std::string& needle) {
-  const CliResult r = run_script(dir, args);
-  expect_refusal(r, args, needle);
-  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << args << "\n" << r.output;
+  testing::expect_script_refusal(dir, "move_starts.py", args, needle);
 }
 
 int chebyshev(Cell a, Cell b) { return std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)); }
