@@ -33,8 +33,9 @@ TEST(EpisodeReturnsScript, ComputesBothRewardFormsAsWorkedOutByHand) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Per cell: 3.592 (-1 + 10 * 2 * (0.6^4 + 0.1)), -3 (collision), 43 (-1 + 10 * 4 * (1 + 0.1)); gamma 0.5:
   // 3.592 - 1.5 + 10.75 = 12.842; gamma 1: 43.592. Integral (F(E) = E^5 / 5 + 0.1 E, E capped at 0.9):
-  // -1 + 100 * (F(0.6) - F(0.4)) = 2.3504, -3, -1 + 100 * (F(0.9) - F(0.6)) = 12.2546; 11.6050.
-  EXPECT_NE(r.output.find("100%     3.0                   12.8               43.6               11.6"),
+  // -1 + 100 * (F(0.6) - F(0.4)) = 2.3504, -3, -1 + 100 * (F(0.9) - F(0.6)) = 12.2546; 11.6050. Past the
+  // target: (1.0 - 0.9) * 10 = 1 cell.
+  EXPECT_NE(r.output.find("100%     3.0                   12.8               43.6               11.6          1.0"),
             std::string::npos)
       << r.output;
 }

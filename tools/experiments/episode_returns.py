@@ -3,7 +3,8 @@
 # paper's per-cell form d * n_new * (E^4 + w) discounted by gamma per move, and the integral form
 # (exposure_reward_integral, common/sim/mapping_env.hpp) with gamma 1. It tells which planner a learner that
 # maximises the return prefers, without training one (docs/RESULTS.md, "The reward PPO maximises").
-# Collisions are the moves whose path cell does not change.
+# Collisions are the moves whose path cell does not change. "past target": the building cells the successful
+# episodes exposed beyond the target on their last step, which the per-cell form pays for.
 #
 #   python3 tools/experiments/episode_returns.py [--d 10] [--w 0.1] [--collision 2] [--gamma 0.99] RUN.json ...
 #
@@ -49,7 +50,7 @@ def main():
         fail("--d, --w and --collision must be >= 0")
     maps = None
     print(f"{'run':<40} {'success':>8} {'steps':>7} {'per-cell, gamma ' + str(a.gamma):>22} "
-          f"{'per-cell, gamma 1':>18} {'integral, gamma 1':>18}")
+          f"{'per-cell, gamma 1':>18} {'integral, gamma 1':>18} {'past target':>12}")
     for name in a.runs:
         try:
             with open(name) as f:
@@ -70,12 +71,15 @@ def main():
             cols = [[episode_return(e, target, a.d, a.w, a.collision, g, integral) for e in episodes]
                     for g, integral in ((a.gamma, False), (1.0, False), (1.0, True))]
             steps = sum(e["steps"] for e in episodes) / len(episodes)
-            success = sum(1 for e in episodes if e["success"]) / len(episodes)
+            successes = [e for e in episodes if e["success"]]
+            success = len(successes) / len(episodes)
+            past = [(e["exposure_curve"][-1] - target) * e["map"]["building_cells"] for e in successes]
         except (KeyError, TypeError, ValueError) as e:
             fail(f"{name}: not an eval --json run ({type(e).__name__}: {e})")
         means = [sum(c) / len(c) for c in cols]
+        past_text = f"{sum(past) / len(past):.1f}" if past else "-"
         print(f"{name[-40:]:<40} {100 * success:>7.0f}% {steps:>7.1f} {means[0]:>22.1f} {means[1]:>18.1f} "
-              f"{means[2]:>18.1f}")
+              f"{means[2]:>18.1f} {past_text:>12}")
 
 
 if __name__ == "__main__":
