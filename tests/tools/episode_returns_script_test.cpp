@@ -18,11 +18,17 @@ using testing::TempDir;
 constexpr const char* kScript = "episode_returns.py";
 
 // One episode on a 10-cell map, target 0.9: a move exposing 2 cells (E 0.6), a collision, a move exposing 4
-// (E 1.0, past the target).
-std::string run_json(const std::string& map_id) {
-  return R"({"target": 0.9, "episodes": [{"map_id": ")" + map_id +
-         R"(", "steps": 3, "success": true, "map": {"building_cells": 10},
-             "exposure_curve": [0.4, 0.6, 0.6, 1.0], "path": [[1, 1], [2, 1], [2, 1], [3, 1]]}]})";
+// (E 1.0, past the target). The bad-input cases change the building cells or the path.
+std::string run_json(const std::string& map_id, int building_cells = 10,
+                     const std::string& path = "[[1, 1], [2, 1], [2, 1], [3, 1]]") {
+  std::string json = R"({"target": 0.9, "episodes": [{"map_id": ")";
+  json += map_id;
+  json += R"(", "steps": 3, "success": true, "map": {"building_cells": )";
+  json += std::to_string(building_cells);
+  json += R"(}, "exposure_curve": [0.4, 0.6, 0.6, 1.0], "path": )";
+  json += path;
+  json += "}]}";
+  return json;
 }
 
 TEST(EpisodeReturnsScript, ComputesBothRewardFormsAsWorkedOutByHand) {
@@ -47,12 +53,19 @@ TEST(EpisodeReturnsScript, RefusesBadInputNamingTheFile) {
   write_file_atomically(dir.file("text.json"), "steps: 3");
   write_file_atomically(dir.file("other.json"), R"({"target": 0.9, "runs": []})");
   write_file_atomically(dir.file("empty.json"), R"({"target": 0.9, "episodes": []})");
+  write_file_atomically(dir.file("short_path.json"), run_json("m0", 10, "[[1, 1], [2, 1], [2, 1]]"));
+  write_file_atomically(dir.file("no_cells.json"), run_json("m0", 0));
   const std::string a = dir.file("a.json").string();
   expect_script_refusal(dir, kScript, a + " " + dir.file("b.json").string(), "b.json: its maps are not those of");
   expect_script_refusal(dir, kScript, dir.file("missing.json").string(), "missing.json: No such file or directory");
   expect_script_refusal(dir, kScript, dir.file("text.json").string(), "text.json: not JSON");
   expect_script_refusal(dir, kScript, dir.file("other.json").string(), "other.json: not an eval --json run (KeyError");
   expect_script_refusal(dir, kScript, dir.file("empty.json").string(), "empty.json: the run has no episodes");
+  expect_script_refusal(dir, kScript, dir.file("short_path.json").string(),
+                        "short_path.json: not an eval --json run (ValueError: map m0: exposure_curve (4) and path (3) "
+                        "lengths disagree or are 0)");
+  expect_script_refusal(dir, kScript, dir.file("no_cells.json").string(),
+                        "no_cells.json: not an eval --json run (ValueError: map m0: building_cells 0 is below 1)");
   expect_script_refusal(dir, kScript, "--gamma 0 " + a, "--gamma 0.0 is outside (0, 1]");
   expect_script_refusal(dir, kScript, "--d -1 " + a, "--d, --w and --collision must be >= 0");
 }

@@ -19,8 +19,11 @@ def fail(message):
 def episode_return(episode, target, d, w, collision, gamma, integral):
     curve, path = episode["exposure_curve"], episode["path"]
     n = episode["map"]["building_cells"]
-    if len(curve) != len(path) or len(curve) < 1 or n < 1:
-        raise ValueError("exposure_curve and path lengths disagree or are empty")
+    if len(curve) != len(path) or not curve:
+        raise ValueError(f"map {episode['map_id']}: exposure_curve ({len(curve)}) and path ({len(path)}) lengths "
+                         "disagree or are 0")
+    if n < 1:
+        raise ValueError(f"map {episode['map_id']}: building_cells {n} is below 1")
     potential = lambda e: min(e, target) ** 5 / 5 + w * min(e, target)
     total, discount = 0.0, 1.0
     for t in range(1, len(curve)):
