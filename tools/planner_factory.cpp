@@ -196,6 +196,14 @@ std::function<std::unique_ptr<planning::Planner>()> make_planner_factory(const P
   } else if (options.name == "nearest") {
     config.mode = planning::FrontierMode::kNearest;
   } else if (options.name == "ppo") {
+    // Without the predictor it was trained with, such a policy would plan on inputs it never saw.
+    const learner::PpoConfig trained = learner::load_policy_checkpoint(options.checkpoint, 1).info.config;
+    if (!trained.predictor.empty()) {
+      throw std::invalid_argument(fmt::format(
+          "--checkpoint {} was trained with the map predictor {} (predictor_use: {}): evaluate it with --planner "
+          "ppo+pred, which reads the predictor and its δs from the checkpoint",
+          options.checkpoint, trained.predictor, trained.predictor_use));
+    }
     config.mode = planning::FrontierMode::kCostUtility;
     return policy_factory(options, config);
   } else if (pred) {

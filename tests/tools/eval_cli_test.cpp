@@ -233,6 +233,9 @@ TEST(TrainCli, APolicyTrainedWithPredictionEvaluatesAsPpoPredFromItsCheckpointAl
                      "the policy checkpoint names no predictor");
   expect_cli_failure(dir, "eval --maps " + set + " --planner frontier+pred --checkpoint " + ckpt,
                      "apply to --planner ppo and ppo+pred");
+  expect_cli_failure(dir, "eval --maps " + set + " --planner ppo --checkpoint " + ckpt,
+                     "was trained with the map predictor " + shipped_predictor() +
+                         " (predictor_use: map): evaluate it with --planner ppo+pred");
   expect_cli_failure(dir, "train --local --maps " + set + " --predictor=" + shipped_predictor(),
                      "'predictor' = " + shipped_predictor() + " needs goal actions");
 }
