@@ -1,8 +1,8 @@
 // Every config in deploy/configs loads and validates, and the predictor it names is shipped: a config that
 // drifted from the code (a renamed field, a value out of range) fails here, not an hour into a run.
+#include <gtest/gtest.h>
 #include <filesystem>
 #include <string>
-#include <gtest/gtest.h>
 #include "learner/ppo_config.hpp"
 #include "learner/predictor_trainer.hpp"
 
