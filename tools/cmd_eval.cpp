@@ -79,6 +79,11 @@ int run_eval(const EvalOptions& o) {
       o.planner.name == "ppo+pred" && run.planner_detail.starts_with("ppo+prior(") ? "ppo+prior" : o.planner.name;
   if (o.planner.name == "ppo" || o.planner.name == "ppo+pred") run.planner += o.planner.sample ? "-sampled" : "-greedy";
   if (o.planner.fallback_after > 0) run.planner += "+fallback";
+  // A cost-utility planner at another lambda gets its own row in the compare table (a ppo run's --lambda is its
+  // fallback's).
+  const bool policy = o.planner.name == "ppo" || o.planner.name == "ppo+pred";
+  if (!policy && o.planner.frontier.lambda != planning::FrontierConfig{}.lambda)
+    run.planner += fmt::format("-lambda{:g}", o.planner.frontier.lambda);
   // frontier+pred with δs other than the checkpoint's gets its own row in the compare table.
   // Through the service (its δs are always given) it is "frontier+pred-service".
   if (o.planner.predictor_service) {

@@ -226,7 +226,8 @@ std::vector<CompareRow> compare_runs(const std::vector<EvalRun>& runs) {
   for (const auto& [key, group] : groups) {
     const EvalRun* base = nullptr;
     for (const EvalRun* r : group) {
-      if (base == nullptr && r->planner == "frontier") base = r;
+      // The cost-utility planner, at the default lambda ("frontier") or another ("frontier-lambda0.1").
+      if (base == nullptr && (r->planner == "frontier" || r->planner.starts_with("frontier-"))) base = r;
     }
     if (base == nullptr) {
       throw std::runtime_error(

@@ -44,6 +44,15 @@ TEST(EvalCli, RunsPlannersWritesJsonAndPathsAndCompares) {
       dir, "eval --compare " + dir.file("frontier.json").string() + " " + dir.file("nearest.json").string());
   ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
   EXPECT_NE(cmp.output.find("baseline"), std::string::npos) << cmp.output;
+  // The planner at another lambda is its own row, measured against the default.
+  const std::string other = dir.file("frontier_l01.json").string();
+  ASSERT_EQ(run_surveyor(dir, "eval --maps " + set + " --planner frontier --lambda 0.1 --target 0.85 --json " + other)
+                .exit_code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(other)).at("planner").get<std::string>(), "frontier-lambda0.1");
+  const auto both = run_surveyor(dir, "eval --compare " + dir.file("frontier.json").string() + " " + other);
+  ASSERT_EQ(both.exit_code, 0) << both.output;
+  EXPECT_NE(both.output.find("frontier-lambda0.1"), std::string::npos) << both.output;
 }
 
 TEST(EvalCli, BadInputsExitOneNamingTheProblem) {

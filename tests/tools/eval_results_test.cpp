@@ -65,7 +65,9 @@ TEST(EvalResults, CompareUsesMapsWhereEveryPlannerSucceeded) {
 // A second frontier run (another lambda, say) is a row measured against the first, which is the baseline.
 TEST(EvalResults, TheFirstFrontierRunIsTheBaseline) {
   const EvalRun first = make_run("frontier", {{100, true}, {200, true}});
-  const EvalRun second = make_run("frontier", {{50, true}, {100, true}});
+  const EvalRun second = make_run("frontier-lambda0.1", {{50, true}, {100, true}});
+  const EvalRun prior = make_run("frontier+prior", {{40, true}, {80, true}});
+  EXPECT_FALSE(compare_runs({prior, second})[0].baseline);  // frontier+prior is not the cost-utility planner
   for (const auto& order : {std::vector<EvalRun>{first, second}, std::vector<EvalRun>{second, first}}) {
     const auto rows = compare_runs(order);
     ASSERT_EQ(rows.size(), 2U);
