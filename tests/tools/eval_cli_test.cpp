@@ -278,15 +278,20 @@ TEST(TrainCli, APolicyTrainedWithThePredictorAsAPriorIsJudgedOnTheObservedMap) {
                      "'predictor_use' = prior needs a predictor");
 }
 
+// Runs in the repository root while it lives, and goes back to the test's directory however the test ends.
+struct InSourceDir {
+  std::filesystem::path before = std::filesystem::current_path();
+  InSourceDir() { std::filesystem::current_path(SURVEYOR_TEST_SOURCE_DIR); }
+  ~InSourceDir() { std::filesystem::current_path(before); }
+  InSourceDir(const InSourceDir&) = delete;
+  InSourceDir& operator=(const InSourceDir&) = delete;
+};
+
 // The shipped ppo+pred policies load and plan from the repository root with no flag but the checkpoint (they
 // name their predictor relative to it), on a map of their kind at their target.
 TEST(ShippedModels, EveryPpoPredPolicyEvaluatesFromItsCheckpointAlone) {
   TempDir dir;
-  struct InSourceDir {  // back to the test's directory however the test ends
-    std::filesystem::path before = std::filesystem::current_path();
-    InSourceDir() { std::filesystem::current_path(SURVEYOR_TEST_SOURCE_DIR); }
-    ~InSourceDir() { std::filesystem::current_path(before); }
-  } in_source_dir;
+  const InSourceDir in_source_dir;
   for (const char* kind : {"d1", "d2"}) {
     const std::string set = dir.file(std::string(kind) + ".maps").string();
     ASSERT_EQ(
@@ -303,6 +308,26 @@ TEST(ShippedModels, EveryPpoPredPolicyEvaluatesFromItsCheckpointAlone) {
       // Trained before the planner's tour weight existed, they rank goals without it, as they were trained.
       EXPECT_NE(r.output.find("ranked with tour weight 0)"), std::string::npos) << r.output;
     }
+  }
+}
+
+// The shipped PPO planner-action policies (issue 4) likewise: judged on the observed map as ppo+prior, choosing
+// among the eight planners their checkpoints name.
+TEST(ShippedModels, ThePpoPlannerPoliciesEvaluateFromTheirCheckpointsAlone) {
+  TempDir dir;
+  const InSourceDir in_source_dir;
+  const std::string set = dir.file("d1.maps").string();
+  ASSERT_EQ(run_surveyor(dir, "maps generate --kind d1 --count 1 --seed 1000 --out " + set).exit_code, 0);
+  for (const char* target : {"98", "85"}) {
+    const std::string ckpt = fmt::format("deploy/models/ppo_d1_{}.safetensors", target);
+    const auto r = run_surveyor(
+        dir,
+        fmt::format("eval --maps {} --planner ppo+pred --checkpoint {} --target 0.{} --threads 1", set, ckpt, target));
+    EXPECT_EQ(r.exit_code, 0) << ckpt << "\n" << r.output;
+    EXPECT_NE(r.output.find("ppo+prior(ppo (greedy)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("planner actions (lambda 0.3, then 0.05, 0.1, 0.15, 0.2, 0.45, 0.7, 1)"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("success 100.00%"), std::string::npos) << ckpt << "\n" << r.output;
   }
 }
 
