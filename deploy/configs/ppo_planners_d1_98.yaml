@@ -6,7 +6,7 @@
 # 0, gamma 1: the return is minus the moves to the target) and the advantages are Monte Carlo (gae_lambda 1),
 # so nothing but the steps ranks the actions and no value error biases them.
 # surveyor maps generate --kind d1 --count 2000 --seed 1 --out out/d1_train.mapset
-# surveyor train --local --maps out/d1_train.mapset --config deploy/configs/ppo_planners_d1_98.yaml --run-dir out/runs/ppo_d1_98
+# surveyor train --local --maps out/d1_train.mapset --config deploy/configs/ppo_planners_d1_98.yaml --run-dir out/runs/ppo_planners_d1_98
 target_exposure: 0.98
 predictor: deploy/models/predictor_d1.safetensors
 predictor_use: prior          # the observed map; the predicted obstacles stop the planners' gain rays (frontier+prior)
